@@ -1,0 +1,32 @@
+#include "lf/core/shapes.h"
+
+#include <fmt/format.h>
+#include <torch/version.h>
+
+#include "lf/core/error.h"
+
+#ifndef LF_VERSION
+#define LF_VERSION "0.0.0"
+#endif
+
+namespace lf {
+
+torch::Device parse_device(const std::string& name, const std::string& where) {
+  LF_CHECK(name == "cpu" || name.rfind("cuda", 0) == 0,
+           "{}: unknown device '{}', expected cpu, cuda or cuda:N", where, name);
+  if (name != "cpu")
+    LF_CHECK(torch::cuda::is_available(), "{}: device '{}' requested but CUDA is not available in "
+             "this build/machine", where, name);
+  try {
+    return torch::Device(name);
+  } catch (const std::exception&) {
+    throw Error(fmt::format("{}: malformed device '{}', expected cpu, cuda or cuda:N", where, name));
+  }
+}
+
+std::string version_string() {
+  return fmt::format("lf {} (libtorch {}, {})", LF_VERSION, TORCH_VERSION,
+                     torch::cuda::is_available() ? "cuda" : "cpu");
+}
+
+}  // namespace lf

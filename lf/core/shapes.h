@@ -1,0 +1,18 @@
+// lf/core/shapes.h — the shape letters used in every `// (B, T, ...)` comment, and the device
+// helper. Letters: B batch, T frames, P persons (2), J joints (22), D features per person (262),
+// F pair features (524 = 2 x 262), L text tokens (77), W text width, E latent width, S steps.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+
+namespace lf {
+
+/// Parses "cpu", "cuda", "cuda:1"; throws lf::Error naming `where` on a bad or unavailable device.
+torch::Device parse_device(const std::string& name, const std::string& where);
+
+/// "lf <version> (libtorch <x.y.z>, <cpu|cuda>)".
+std::string version_string();
+
+}  // namespace lf

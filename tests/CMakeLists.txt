@@ -1,0 +1,27 @@
+# Tests: one binary per module, linking only that module (plus what its tests read) and
+# lf_testing. Labels: unit (fast, no files), golden (reads ../shared goldens), data (reads real
+# mocap in ../shared/data), slow. Run everything with: ctest --test-dir build
+add_library(lf_testing STATIC support/testing.cpp)
+target_link_libraries(lf_testing PUBLIC lf::core GTest::gtest GTest::gtest_main)
+lf_target_defaults(lf_testing)
+target_compile_definitions(lf_testing PUBLIC LF_SHARED_DIR="${LF_SHARED_DIR}"
+                                             LF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# lf_add_test(<name> SOURCES ... DEPS ... [LABELS ...])
+function(lf_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE lf_testing ${ARG_DEPS})
+  lf_target_defaults(${name})
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
+endfunction()
+
+foreach(mod core io motion text model diffusion data guidance eval render train experiment apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
+    add_subdirectory(${mod})
+  endif()
+endforeach()

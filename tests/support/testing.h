@@ -1,0 +1,55 @@
+// tests/support/testing.h — shared test helpers: the seeding fixture, paths into ../shared
+// (with a clear failure naming the missing file), tensor comparison with max abs / rel error,
+// temporary directories, and a central finite-difference gradient check.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <functional>
+#include <string>
+
+namespace lf::test {
+
+/// Deterministic global RNG for every test that derives from it.
+struct SeedingFixture : public ::testing::Test {
+  SeedingFixture() { torch::manual_seed(0); }
+};
+
+/// Absolute path of `rel` under the shared folder (LF_SHARED_DIR, default ../shared beside the
+/// repo; the environment variable LF_SHARED_DIR overrides). Throws with a message naming the
+/// missing file if it does not exist, so the test fails saying exactly what is absent.
+std::string shared_path(const std::string& rel);
+
+/// Absolute path of `rel` under the repository root.
+std::string source_path(const std::string& rel);
+
+/// A fresh empty directory under the system temp dir, removed by the destructor.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+struct Diff {
+  double max_abs = 0;
+  double max_rel = 0;  ///< max |a-b| / max |b|, the goldens' suggested measure
+};
+/// Compares two tensors of equal shape in float64.
+Diff diff(const torch::Tensor& actual, const torch::Tensor& expected);
+
+/// gtest assertion: shapes equal and max |a-b| <= tol. Prints both error measures on failure.
+::testing::AssertionResult AllClose(const torch::Tensor& actual, const torch::Tensor& expected,
+                                    double tol);
+
+/// Central finite differences of scalar f at x (float64 copy) vs autograd; returns max abs
+/// difference between the two gradients relative to max(1, |grad|max).
+double gradcheck_error(const std::function<torch::Tensor(const torch::Tensor&)>& f,
+                       const torch::Tensor& x, double eps = 1e-6);
+
+}  // namespace lf::test
