@@ -1,5 +1,6 @@
 #include "lf/io/npy.h"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -65,12 +66,19 @@ std::string dict_value(const std::string& h, const std::string& key, const std::
 
 std::vector<int64_t> parse_shape(const std::string& tuple, const std::string& name) {
   std::vector<int64_t> shape;
+  LF_CHECK(tuple.size() >= 2 && tuple.front() == '(' && tuple.back() == ')', "{}: malformed NPY shape '{}'",
+           name, tuple);
   std::string inner = tuple.substr(1, tuple.size() - 2);
   std::stringstream ss(inner);
   std::string item;
+  bool last_empty = false;
   while (std::getline(ss, item, ',')) {
+    LF_CHECK(!last_empty, "{}: malformed NPY shape {}", name, tuple);
     size_t b = item.find_first_not_of(" \t"), e = item.find_last_not_of(" \tL");
-    if (b == std::string::npos) continue;
+    if (b == std::string::npos) {
+      last_empty = true;  // only "(3,)" may end on an empty item
+      continue;
+    }
     std::string tok = item.substr(b, e - b + 1);
     char* endp = nullptr;
     long long v = std::strtoll(tok.c_str(), &endp, 10);
@@ -80,26 +88,36 @@ std::vector<int64_t> parse_shape(const std::string& tuple, const std::string& na
   return shape;
 }
 
-NpyHeader parse_header(const std::string& bytes, const std::string& name) {
-  LF_CHECK(bytes.size() >= kMagicLen + 4 && std::memcmp(bytes.data(), kMagic, kMagicLen) == 0,
+/// Checks magic and version in the fixed preamble (at least 10 bytes, 12 for v2/v3) and returns
+/// the byte offset of the header dict; `hlen` receives the dict's length.
+size_t parse_preamble(const std::string& bytes, const std::string& name, NpyHeader& h, size_t& hlen) {
+  LF_CHECK(bytes.size() >= kMagicLen && std::memcmp(bytes.data(), kMagic, kMagicLen) == 0,
            "{}: not an NPY file (bad magic)", name);
-  NpyHeader h;
+  LF_CHECK(bytes.size() >= kMagicLen + 4, "{}: truncated NPY header ({} bytes)", name, bytes.size());
   h.major = static_cast<unsigned char>(bytes[6]);
   h.minor = static_cast<unsigned char>(bytes[7]);
   LF_CHECK(h.major >= 1 && h.major <= 3, "{}: unsupported NPY format version {}.{} (supported: 1.0, 2.0, 3.0)",
            name, h.major, h.minor);
-  size_t hlen = 0, pos = 0;
-  if (h.major == 1) {
-    hlen = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
-    pos = 10;
-  } else {
-    LF_CHECK(bytes.size() >= 12, "{}: truncated NPY header", name);
-    for (int i = 0; i < 4; ++i) hlen |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
-    pos = 12;
-  }
+  const size_t len_bytes = h.major == 1 ? 2 : 4;
+  LF_CHECK(bytes.size() >= 8 + len_bytes, "{}: truncated NPY header ({} bytes)", name, bytes.size());
+  hlen = 0;
+  for (size_t i = 0; i < len_bytes; ++i)
+    hlen |= static_cast<size_t>(static_cast<unsigned char>(bytes[8 + i])) << (8 * i);
+  return 8 + len_bytes;
+}
+
+NpyHeader parse_header(const std::string& bytes, const std::string& name) {
+  NpyHeader h;
+  size_t hlen = 0;
+  size_t pos = parse_preamble(bytes, name, h, hlen);
   LF_CHECK(bytes.size() >= pos + hlen, "{}: truncated NPY header (needs {} bytes, file has {})", name,
            pos + hlen, bytes.size());
   std::string dict = bytes.substr(pos, hlen);
+  auto b = dict.find_first_not_of(" \t\n"), e = dict.find_last_not_of(" \t\n");
+  dict = b == std::string::npos ? "" : dict.substr(b, e - b + 1);  // errors quote it on one line
+  std::replace(dict.begin(), dict.end(), '\n', ' ');
+  LF_CHECK(!dict.empty() && dict.front() == '{' && dict.back() == '}',
+           "{}: malformed NPY header (expected a {{...}} dict): '{}'", name, dict);
   h.descr = dict_value(dict, "descr", name);
   std::string fo = dict_value(dict, "fortran_order", name);
   LF_CHECK(fo == "False" || fo == "True", "{}: malformed fortran_order '{}'", name, fo);
@@ -120,8 +138,12 @@ torch::Tensor parse_npy(const std::string& bytes, const std::string& name) {
   const DType* dt = find_dtype(h.descr);
   LF_CHECK(dt, "{}: unsupported NPY dtype '{}' (supported: <f4 <f8 <i4 <i8 |u1 |i1 |b1)", name, h.descr);
   int64_t n = 1;
-  for (auto s : h.shape) n *= s;
-  size_t need = static_cast<size_t>(n) * dt->size;
+  size_t need = dt->size;
+  for (auto s : h.shape) {
+    bool overflow = __builtin_mul_overflow(n, s, &n) || __builtin_mul_overflow(need, static_cast<size_t>(s), &need);
+    LF_CHECK(!overflow, "{}: NPY shape {} is too large", name, detail::shape_str(h.shape));
+  }
+  if (n == 0) need = 0;
   size_t have = bytes.size() - h.data_offset;
   LF_CHECK(have >= need, "{}: truncated NPY data: shape {} of {} needs {} bytes, file has {}", name,
            detail::shape_str(h.shape), h.descr, need, have);
@@ -141,22 +163,22 @@ torch::Tensor parse_npy(const std::string& bytes, const std::string& name) {
 }
 
 NpyHeader read_npy_header(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
   LF_CHECK(f.good(), "{}: cannot open file for reading", path);
-  std::string head(12, '\0');
-  f.read(&head[0], 12);
-  head.resize(static_cast<size_t>(f.gcount()));
-  LF_CHECK(head.size() >= 10, "{}: not an NPY file (too short)", path);
-  size_t hlen = head[6] == 1 ? (static_cast<unsigned char>(head[8]) | (static_cast<unsigned char>(head[9]) << 8)) + 10
-                             : 0;
-  if (head[6] != 1 && head.size() == 12) {
-    for (int i = 0; i < 4; ++i) hlen |= static_cast<size_t>(static_cast<unsigned char>(head[8 + i])) << (8 * i);
-    hlen += 12;
-  }
-  std::string rest(hlen > head.size() ? hlen - head.size() : 0, '\0');
-  f.read(&rest[0], static_cast<std::streamsize>(rest.size()));
-  rest.resize(static_cast<size_t>(f.gcount()));
-  return parse_header(head + rest, path);
+  const auto file_size = static_cast<size_t>(f.tellg());
+  f.seekg(0);
+  std::string head(std::min<size_t>(file_size, 12), '\0');
+  f.read(&head[0], static_cast<std::streamsize>(head.size()));
+  NpyHeader h;
+  size_t hlen = 0;
+  size_t pos = parse_preamble(head, path, h, hlen);  // validates magic/version before trusting hlen
+  LF_CHECK(file_size >= pos + hlen, "{}: truncated NPY header (needs {} bytes, file has {})", path, pos + hlen,
+           file_size);
+  std::string bytes(pos + hlen, '\0');
+  f.seekg(0);
+  f.read(&bytes[0], static_cast<std::streamsize>(bytes.size()));
+  LF_CHECK(static_cast<size_t>(f.gcount()) == bytes.size(), "{}: read error in NPY header", path);
+  return parse_header(bytes, path);
 }
 
 torch::Tensor read_npy(const std::string& path) { return parse_npy(read_file(path), path); }
@@ -186,10 +208,18 @@ std::string serialize_npy(const torch::Tensor& t0) {
   for (size_t i = 0; i < (v2 ? 4u : 2u); ++i) out += static_cast<char>((hl >> (8 * i)) & 0xff);
   out += dict;
   size_t nbytes = static_cast<size_t>(t.numel()) * dt.size;
-  out.append(static_cast<const char*>(t.data_ptr()), nbytes);
+  if (nbytes) out.append(static_cast<const char*>(t.data_ptr()), nbytes);
   return out;
 }
 
-void write_npy(const std::string& path, const torch::Tensor& t) { write_file_atomic(path, serialize_npy(t)); }
+void write_npy(const std::string& path, const torch::Tensor& t) {
+  std::string bytes;
+  try {
+    bytes = serialize_npy(t);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", path, e.what()));
+  }
+  write_file_atomic(path, bytes);
+}
 
 }  // namespace lf::io
