@@ -1,0 +1,102 @@
+// lf/text/clip_text.h — the CLIP text tower as InterGen embeds it (openai/CLIP clip/model.py,
+// text side only) and the multi-head attention every lf transformer uses.
+//
+// State-dict names are those inside InterGen's checkpoint, so tensors map by name:
+//   clip_transformer.resblocks.N.attn.{in_proj_weight, in_proj_bias, out_proj.weight, out_proj.bias}
+//   clip_transformer.resblocks.N.{ln_1, ln_2}.{weight, bias}
+//   clip_transformer.resblocks.N.mlp.{c_fc, c_proj}.{weight, bias}
+// Blocks are pre-norm, with QuickGELU (x * sigmoid(1.702 x)), LayerNorm eps 1e-5 and an additive
+// causal mask that is rebuilt on every call (it is not a state tensor). Everything is fp32 and
+// device-agnostic (the mask follows the input's device).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+
+namespace lf::text {
+
+constexpr double kClipLayerNormEps = 1e-5;
+constexpr double kQuickGeluAlpha = 1.702;
+
+// ---- MultiheadAttention ------------------------------------------------------------------------
+
+/// Same semantics as torch.nn.MultiheadAttention(embed_dim, num_heads, dropout, add_zero_attn,
+/// batch_first=True, no bias_k/bias_v, kdim == vdim == embed_dim), with the packed parameters
+/// `in_proj_weight` (3E, E) [q; k; v], `in_proj_bias` (3E) and `out_proj` Linear(E, E).
+struct MultiheadAttentionOptions {
+  MultiheadAttentionOptions(int64_t embed_dim, int64_t num_heads) : embed_dim_(embed_dim), num_heads_(num_heads) {}
+  TORCH_ARG(int64_t, embed_dim);
+  TORCH_ARG(int64_t, num_heads);
+  TORCH_ARG(double, dropout) = 0.0;       ///< on the attention probabilities, training only
+  TORCH_ARG(bool, add_zero_attn) = false; ///< append an all-zero key/value after the projections
+};
+
+class MultiheadAttentionImpl : public torch::nn::Module {
+ public:
+  explicit MultiheadAttentionImpl(const MultiheadAttentionOptions& options);
+
+  /// query (B, Tq, E); kv (B, Tk, E) (pass the same tensor for self-attention: one packed matmul);
+  /// key_padding_mask (B, Tk) bool, true = ignore, or undefined; attn_mask (Tq, Tk) additive float,
+  /// or undefined. Returns (B, Tq, E).
+  torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& kv,
+                        const torch::Tensor& key_padding_mask = {}, const torch::Tensor& attn_mask = {});
+
+  void reset_parameters();
+
+  MultiheadAttentionOptions options;
+  torch::Tensor in_proj_weight;  // (3E, E)
+  torch::Tensor in_proj_bias;    // (3E)
+  torch::nn::Linear out_proj{nullptr};
+};
+TORCH_MODULE(MultiheadAttention);
+
+// ---- CLIP text transformer -----------------------------------------------------------------------
+
+struct ClipTextOptions {
+  ClipTextOptions(int64_t width, int64_t layers, int64_t heads) : width_(width), layers_(layers), heads_(heads) {}
+  TORCH_ARG(int64_t, width);
+  TORCH_ARG(int64_t, layers);
+  TORCH_ARG(int64_t, heads);
+  TORCH_ARG(int64_t, mlp_ratio) = 4;  ///< c_fc width = mlp_ratio * width
+};
+
+/// `mlp`: c_fc -> QuickGELU -> c_proj.
+class ClipMlpImpl : public torch::nn::Module {
+ public:
+  ClipMlpImpl(int64_t width, int64_t hidden);
+  torch::Tensor forward(const torch::Tensor& x);  // (B, L, W) -> (B, L, W)
+  torch::nn::Linear c_fc{nullptr}, c_proj{nullptr};
+};
+TORCH_MODULE(ClipMlp);
+
+/// CLIP ResidualAttentionBlock: x + attn(ln_1(x), causal); x + mlp(ln_2(x)).
+class ResidualAttentionBlockImpl : public torch::nn::Module {
+ public:
+  ResidualAttentionBlockImpl(int64_t width, int64_t heads, int64_t mlp_hidden);
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& attn_mask);  // (B, L, W), (L, L)
+  MultiheadAttention attn{nullptr};
+  torch::nn::LayerNorm ln_1{nullptr};
+  ClipMlp mlp{nullptr};
+  torch::nn::LayerNorm ln_2{nullptr};
+};
+TORCH_MODULE(ResidualAttentionBlock);
+
+/// CLIP `Transformer` (registered as `clip_transformer` by InterGen): `resblocks.N`.
+class ClipTransformerImpl : public torch::nn::Module {
+ public:
+  explicit ClipTransformerImpl(const ClipTextOptions& options);
+  /// x (B, L, W) -> (B, L, W), causal self-attention over L positions.
+  torch::Tensor forward(const torch::Tensor& x);
+  ClipTextOptions options;
+  torch::nn::ModuleList resblocks;
+};
+TORCH_MODULE(ClipTransformer);
+
+/// Additive causal mask (L, L): -inf above the diagonal, 0 elsewhere (CLIP build_attention_mask).
+torch::Tensor causal_mask(int64_t length, const torch::TensorOptions& options);
+
+/// QuickGELU: x * sigmoid(1.702 x).
+torch::Tensor quick_gelu(const torch::Tensor& x);
+
+}  // namespace lf::text
