@@ -1,0 +1,3 @@
+lf_add_library(diffusion
+  SOURCES config.cpp sampler.cpp schedule.cpp
+  DEPS lf::core)
