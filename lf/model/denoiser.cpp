@@ -1,0 +1,96 @@
+#include "lf/model/denoiser.h"
+
+#include <cmath>
+
+#include "lf/core/error.h"
+
+namespace lf::model {
+namespace {
+constexpr double kPeBase = 10000.0;
+constexpr double kMaskValid = 0.5;  ///< mask > 0.5 = valid frame (upstream ~(mask > 0.5))
+}  // namespace
+
+PositionalEncodingImpl::PositionalEncodingImpl(int64_t d_model, int64_t max_len) {
+  LF_CHECK(d_model > 0 && d_model % 2 == 0, "PositionalEncoding: d_model {} must be even", d_model);
+  LF_CHECK(max_len > 0, "PositionalEncoding: max_len {} must be positive", max_len);
+  auto table = torch::zeros({max_len, d_model});                                    // (max_len, d)
+  auto position = torch::arange(0, max_len, torch::kFloat).unsqueeze(1);            // (max_len, 1)
+  auto div_term = torch::exp(torch::arange(0, d_model, 2, torch::kFloat) * (-std::log(kPeBase) / d_model));
+  using torch::indexing::Slice;
+  table.index_put_({Slice(), Slice(0, torch::indexing::None, 2)}, torch::sin(position * div_term));
+  table.index_put_({Slice(), Slice(1, torch::indexing::None, 2)}, torch::cos(position * div_term));
+  pe = register_buffer("pe", table);
+}
+
+torch::Tensor PositionalEncodingImpl::forward(const torch::Tensor& x) {
+  const int64_t T = x.size(1);
+  LF_CHECK(T <= pe.size(0), "PositionalEncoding: {} frames exceed the table length max_len {}", T, pe.size(0));
+  return x + pe.narrow(0, 0, T);  // (N, T, d) + (T, d)
+}
+
+TimestepEmbedderImpl::TimestepEmbedderImpl(int64_t latent_dim, PositionalEncoding shared_pe) {
+  sequence_pos_encoder = register_module("sequence_pos_encoder", std::move(shared_pe));
+  time_embed = register_module("time_embed",
+                               torch::nn::Sequential(torch::nn::Linear(latent_dim, latent_dim), torch::nn::SiLU(),
+                                                     torch::nn::Linear(latent_dim, latent_dim)));
+}
+
+torch::Tensor TimestepEmbedderImpl::forward(const torch::Tensor& t) {
+  const auto& table = sequence_pos_encoder->pe;                              // (max_len, d)
+  return time_embed->forward(table.index_select(0, t.to(table.device())));  // (B, d)
+}
+
+FinalLayerImpl::FinalLayerImpl(int64_t latent_dim, int64_t out_dim) {
+  linear = register_module("linear", torch::nn::Linear(latent_dim, out_dim));
+  zero_parameters(*linear);
+}
+
+InterDenoiserImpl::InterDenoiserImpl(const DenoiserOptions& o) : options(o) {
+  sequence_pos_encoder = register_module("sequence_pos_encoder", PositionalEncoding(o.latent_dim(), o.max_len()));
+  embed_timestep = register_module("embed_timestep", TimestepEmbedder(o.latent_dim(), sequence_pos_encoder));
+  motion_embed = register_module("motion_embed", torch::nn::Linear(o.input_feats(), o.latent_dim()));
+  text_embed = register_module("text_embed", torch::nn::Linear(o.text_emb_dim(), o.latent_dim()));
+  blocks = register_module("blocks", torch::nn::ModuleList());
+  const auto bo = BlockOptions(o.latent_dim(), o.num_heads(), o.ff_size()).dropout(o.dropout());
+  for (int64_t i = 0; i < o.num_layers(); ++i) blocks->push_back(TransformerBlock(bo));
+  out = register_module("out", FinalLayer(o.latent_dim(), o.input_feats()));
+}
+
+torch::Tensor InterDenoiserImpl::forward(const torch::Tensor& x, const torch::Tensor& t, const torch::Tensor& cond,
+                                         const torch::Tensor& mask) {
+  const int64_t F = options.input_feats();
+  LF_CHECK(x.dim() == 3 && x.size(2) == 2 * F, "InterDenoiser: x must be (B, T, {}), got {}", 2 * F,
+           lf::detail::shape_str(x.sizes().vec()));
+  const int64_t B = x.size(0), T = x.size(1);
+  LF_CHECK(t.dim() == 1 && t.size(0) == B && t.scalar_type() == torch::kLong,
+           "InterDenoiser: t must be ({},) int64 timesteps, got {} {}", B, lf::detail::shape_str(t.sizes().vec()),
+           c10::toString(t.scalar_type()));
+  LF_CHECK(cond.defined(), "InterDenoiser: cond is undefined (pass zeros for the unconditional branch)");
+  LF_CHECK_SHAPE(cond, {B, options.text_emb_dim()}, "InterDenoiser cond");
+  if (B > 0) {
+    const int64_t t_min = t.min().item<int64_t>(), t_max = t.max().item<int64_t>();
+    LF_CHECK(t_min >= 0 && t_max < options.max_len(), "InterDenoiser: timesteps must be in [0, {}), got [{}, {}]",
+             options.max_len(), t_min, t_max);
+  }
+
+  auto emb = embed_timestep(t) + text_embed(cond);                           // (B, E)
+  auto persons = torch::cat({x.narrow(-1, 0, F), x.narrow(-1, F, F)}, 0);    // (2B, T, F): [a; b]
+  auto h = sequence_pos_encoder(motion_embed(persons));                      // (2B, T, E)
+
+  torch::Tensor kpm;  // (2B, T) bool, true = padding; undefined = none
+  if (mask.defined()) {
+    LF_CHECK_SHAPE(mask, {B, T}, "InterDenoiser mask (1 = valid frame)");
+    auto pad = torch::logical_not(mask > kMaskValid);  // (B, T)
+    kpm = torch::cat({pad, pad}, 0);
+  }
+  for (const auto& module : *blocks) {
+    auto other = torch::cat({h.narrow(0, B, B), h.narrow(0, 0, B)}, 0);  // (2B, T, E): [b; a]
+    h = module->as<TransformerBlockImpl>()->forward(h, other, emb, kpm);
+  }
+  auto y = out(h);                                                           // (2B, T, F)
+  return torch::cat({y.narrow(0, 0, B), y.narrow(0, B, B)}, -1);             // (B, T, 2F)
+}
+
+InterDiffusionImpl::InterDiffusionImpl(const DenoiserOptions& o) { net = register_module("net", InterDenoiser(o)); }
+
+}  // namespace lf::model
