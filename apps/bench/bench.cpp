@@ -1,0 +1,124 @@
+// apps/bench/bench.cpp — speed of the InterGen pieces at a given size, on CPU or CUDA:
+//   lf_bench [--model configs/model/intergen.yaml] [--frames 210] [--batch 1] [--iters 3]
+//            [--threads 2] [--device cpu|cuda] [--sample-steps 0] [--warmup 1]
+// One denoiser call is timed at batch 2*B (the doubled classifier-free-guidance batch), the text
+// encoder at batch B, and optionally a whole DDIM sample of --sample-steps steps. Weights are
+// random (speed does not depend on them). Prints one JSON object (docs/benchmarks.md).
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/core/shapes.h"
+#include "lf/core/timer.h"
+#include "lf/diffusion/config.h"
+#include "lf/experiment/pipeline.h"
+#include "lf/io/json.h"
+#include "lf/io/yaml_config.h"
+
+namespace {
+
+struct Flags {
+  std::string model = "configs/model/intergen.yaml";
+  int64_t frames = 210, batch = 1, iters = 3, threads = 0, sample_steps = 0, warmup = 1;
+  std::string device = "cpu";
+};
+
+int64_t to_int(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  long long x = std::strtoll(v.c_str(), &end, 10);
+  LF_CHECK(end && *end == '\0' && x >= 0, "lf_bench: --{}: got '{}', expected a non-negative integer", flag, v);
+  return x;
+}
+
+Flags parse(int argc, char** argv) {
+  Flags f;
+  for (int i = 1; i < argc; ++i) {
+    std::string k = argv[i];
+    LF_CHECK(k.rfind("--", 0) == 0 && i + 1 < argc, "lf_bench: bad argument '{}' (flags take a value)", k);
+    std::string v = argv[++i];
+    k = k.substr(2);
+    if (k == "model") f.model = v;
+    else if (k == "device") f.device = v;
+    else if (k == "frames") f.frames = to_int(k, v);
+    else if (k == "batch") f.batch = to_int(k, v);
+    else if (k == "iters") f.iters = to_int(k, v);
+    else if (k == "threads") f.threads = to_int(k, v);
+    else if (k == "sample-steps") f.sample_steps = to_int(k, v);
+    else if (k == "warmup") f.warmup = to_int(k, v);
+    else throw lf::Error("lf_bench: unknown flag --" + k + " (known: model frames batch iters threads device sample-steps warmup)");
+  }
+  return f;
+}
+
+void sync(torch::Device d) {
+  if (d.is_cuda()) torch::cuda::synchronize();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    Flags f = parse(argc, argv);
+    if (f.threads > 0) torch::set_num_threads(static_cast<int>(f.threads));
+    torch::Device dev = lf::parse_device(f.device, "--device");
+    lf::model::ModelConfig mc;
+    lf::io::load_config(f.model, mc);
+    lf::experiment::InterGenPipeline pipe(mc, "", dev);
+    torch::InferenceMode guard;
+    auto gen = lf::make_generator(0);
+    const int64_t B = f.batch, F = 2 * mc.input_dim;
+    auto x = lf::randn({2 * B, f.frames, F}, gen, dev);
+    auto t = torch::full({2 * B}, 500, torch::TensorOptions().dtype(torch::kInt64).device(dev));
+    auto cond = lf::randn({2 * B, mc.clip_width}, gen, dev);
+    auto tokens = torch::randint(1, 49000, {B, mc.clip_context_length}, gen, torch::kInt64).to(dev);
+    tokens.select(1, 10).fill_(49407);
+
+    std::vector<double> den, txt;
+    for (int64_t i = 0; i < f.warmup + f.iters; ++i) {
+      lf::Timer tm;
+      auto out = pipe.net()->denoise(x, t, cond);
+      sync(dev);
+      if (i >= f.warmup) den.push_back(tm.seconds());
+      tm.reset();
+      auto c = pipe.encode_tokens(tokens);
+      sync(dev);
+      if (i >= f.warmup) txt.push_back(tm.seconds());
+    }
+    lf::io::Json j = lf::io::Json::object();
+    j.set("version", lf::version_string());
+    j.set("device", dev.str());
+    j.set("threads", static_cast<int64_t>(torch::get_num_threads()));
+    j.set("model", f.model);
+    j.set("frames", f.frames);
+    j.set("cfg_batch", 2 * B);
+    j.set("denoiser_call_s", median(den));
+    j.set("text_encoder_s", median(txt));
+    if (f.sample_steps > 0) {
+      lf::diffusion::DiffusionConfig dc;
+      dc.strategy = "ddim" + std::to_string(f.sample_steps);
+      auto c = lf::randn({B, mc.clip_width}, gen, dev);
+      auto xT = lf::randn({B, f.frames, F}, gen, dev);
+      lf::Timer tm;
+      auto res = pipe.sample(c, xT, dc, {}, &gen);
+      sync(dev);
+      j.set("sample_steps", f.sample_steps);
+      j.set("sample_s", tm.seconds());
+    }
+    std::printf("%s\n", j.dump(-1).c_str());
+    return 0;
+  } catch (const lf::Error& e) {
+    std::fprintf(stderr, "lf_bench: error: %s\n", e.what());
+    return 2;
+  }
+}

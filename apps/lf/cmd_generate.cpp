@@ -1,0 +1,53 @@
+// lf generate — text-only generation (trajectory guidance plugs in next).
+#include <cstdio>
+#include <memory>
+
+#include "apps/lf/cli.h"
+#include "apps/lf/commands.h"
+#include "lf/core/error.h"
+#include "lf/core/progress.h"
+#include "lf/experiment/generate.h"
+#include "lf/io/yaml_config.h"
+
+namespace lf::cli {
+
+int cmd_generate(int argc, char** argv) {
+  auto flags = common_flags(true);
+  flags.insert(flags.begin(), {{"text", "prompt (= --set text=...)"},
+                               {"checkpoint", "converted weights (= --set assets.checkpoint=...)"},
+                               {"seed", "noise seed (= --set seed=N)"},
+                               {"out", "output folder (default out/generate)"}});
+  Args a = parse(argc, argv, 2, "generate", flags);
+  experiment::GenerateConfig cfg;
+  if (a.help) {
+    std::printf("%s", help_text("generate", "--config FILE [--set k=v] [--text T] [--checkpoint F] [--seed N] [--out DIR]",
+                                "Generates two-person motion for a prompt and writes motion.npy (T, 2, 262), "
+                                "joints.npy (2, T, 22, 3), report.json and the resolved config.yaml.",
+                                flags, &cfg).c_str());
+    return kExitOk;
+  }
+  LF_CHECK(a.positional.empty(), "lf generate: unexpected argument '{}'", a.positional.empty() ? "" : a.positional[0]);
+  if (!a.config.empty()) io::load_config(a.config, cfg);
+  std::vector<std::string> sets = a.sets;
+  if (a.has("checkpoint")) sets.push_back("assets.checkpoint=" + a.get("checkpoint"));
+  if (a.has("seed")) sets.push_back("seed=" + a.get("seed"));
+  io::apply_overrides(cfg, sets);
+  // A prompt is free text: set verbatim, not through YAML scalar parsing (it may contain ': ' or '#').
+  if (a.has("text")) cfg.text = a.get("text");
+  std::string out = a.get("out", "out/generate");
+
+  std::unique_ptr<Progress> bar;
+  auto result = experiment::generate(cfg, [&](int64_t done, int64_t total) {
+    if (!bar) bar = std::make_unique<Progress>(total, "ddim", a.quiet ? Progress::Mode::kSilent : Progress::Mode::kAuto);
+    bar->update(done);
+  });
+  if (bar) bar->finish();
+  experiment::write_generation(out, cfg, result);
+  if (!a.quiet)
+    std::fprintf(stderr, "lf generate: %lld frames x %lld sample(s) in %.1f s -> %s\n",
+                 static_cast<long long>(result.motion.size(1)), static_cast<long long>(result.motion.size(0)),
+                 result.seconds_sample, out.c_str());
+  return kExitOk;
+}
+
+}  // namespace lf::cli

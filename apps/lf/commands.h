@@ -1,0 +1,10 @@
+// apps/lf/commands.h — the lf subcommands. Each returns an exit code (apps/lf/cli.h).
+#pragma once
+
+namespace lf::cli {
+
+int cmd_generate(int argc, char** argv);
+int cmd_verify_reference(int argc, char** argv);
+int cmd_info(int argc, char** argv);
+
+}  // namespace lf::cli

@@ -1,0 +1,161 @@
+#include "lf/experiment/generate.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/core/shapes.h"
+#include "lf/core/timer.h"
+#include "lf/experiment/config_json.h"
+#include "lf/experiment/pipeline.h"
+#include "lf/io/npy.h"
+#include "lf/io/yaml_config.h"
+#include "lf/motion/features.h"
+
+namespace fs = std::filesystem;
+
+namespace lf::experiment {
+
+void AssetsConfig::visit_fields(FieldVisitor& v) {
+  v.field("checkpoint", checkpoint, {"converted InterGen weights (scripts/convert_intergen.py output)"});
+  v.field("vocab", vocab, {"CLIP BPE vocabulary bpe_simple_vocab_16e6.txt.gz"});
+  v.field("mean", mean, {"normalisation mean NPY (262,)"});
+  v.field("std", std, {"normalisation std NPY (262,)"});
+}
+
+void GenerateConfig::visit_fields(FieldVisitor& v) {
+  v.group("model", model, "network sizes (configs/model/*.yaml)");
+  v.group("diffusion", diffusion, "schedule and sampler");
+  v.group("assets", assets, "weights, vocabulary and statistics files");
+  v.field("text", text, {"the prompt"});
+  v.field("length", length, {"frames to generate (30 fps)", Range{1, 5000}});
+  v.field("num_samples", num_samples, {"samples per prompt", Range{1, 1024}});
+  v.field("seed", seed, {"seed of the initial noise", Range{0, 9.0e15}});
+  v.field("noise", noise, {"optional NPY with the initial noise x_T (N, T, 524); overrides seed"});
+  v.field("device", device, {"cpu, cuda or cuda:N"});
+  v.field("threads", threads, {"CPU intra-op threads (0 = default)", Range{0, 1024}});
+}
+
+void GenerateConfig::validate() const {
+  LF_CHECK(length <= model.max_len, "length: got {}, expected at most model.max_len = {}", length, model.max_len);
+  LF_CHECK(model.input_dim == motion::kFeatDim, "model.input_dim: got {}, expected {} (InterGen's feature layout)",
+           model.input_dim, motion::kFeatDim);
+}
+
+io::Json versions_json() {
+  io::Json v = io::Json::object();
+  v.set("lf", version_string());
+  v.set("libtorch", TORCH_VERSION);
+  v.set("cuda_available", torch::cuda::is_available());
+  return v;
+}
+
+GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
+  validate_all(cfg);
+  if (cfg.threads > 0) torch::set_num_threads(static_cast<int>(cfg.threads));
+  torch::Device device = parse_device(cfg.device, "device");
+  GenerateResult r;
+  Timer timer;
+  InterGenPipeline pipe(cfg.model, cfg.assets.checkpoint, device);
+  pipe.set_tokenizer(cfg.assets.vocab);
+  auto norm = motion::Normalizer::from_files(cfg.assets.mean, cfg.assets.std);
+  r.seconds_load = timer.seconds();
+
+  timer.reset();
+  std::vector<std::string> texts(static_cast<size_t>(cfg.num_samples), cfg.text);
+  auto cond = pipe.encode_texts(texts);  // (N, W)
+  r.seconds_text = timer.seconds();
+
+  const int64_t n = cfg.num_samples, f = 2 * motion::kFeatDim;
+  torch::Tensor x_T;
+  auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
+  if (!cfg.noise.empty()) {
+    x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
+  } else {
+    x_T = lf::randn({n, cfg.length, f}, gen);
+  }
+
+  diffusion::SampleOptions opt;
+  Timer step_timer;
+  int64_t total = diffusion::sampling_schedule(cfg.diffusion).timestep_map.size();
+  opt.on_step = [&](const diffusion::StepState& s) {
+    r.steps.push_back({s.iteration, s.t, step_timer.seconds()});
+    step_timer.reset();
+    if (progress) progress(s.iteration + 1, total);
+    return true;
+  };
+  timer.reset();
+  auto res = pipe.sample(cond, x_T, cfg.diffusion, opt, &gen);
+  r.seconds_sample = timer.seconds();
+
+  r.motion_normalised = res.x0.to(torch::kCPU);                                              // (N, T, 524)
+  r.motion = norm.denormalize(r.motion_normalised.view({n, cfg.length, 2, motion::kFeatDim}));  // (N, T, 2, 262)
+  r.joints = motion::positions(r.motion).permute({0, 2, 1, 3, 4}).contiguous();            // (N, 2, T, 22, 3)
+  return r;
+}
+
+namespace {
+
+void write_one(const fs::path& dir, const GenerateResult& r, int64_t k) {
+  io::write_npy((dir / "motion.npy").string(), r.motion[k]);  // (T, 2, 262)
+  io::write_npy((dir / "joints.npy").string(), r.joints[k]);  // (2, T, 22, 3)
+}
+
+}  // namespace
+
+void write_generation(const std::string& out_dir, GenerateConfig& cfg, const GenerateResult& r,
+                      const io::Json& extra_report) {
+  fs::path out(out_dir);
+  fs::path stage = out.string() + ".partial-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(stage, ec);
+  try {
+    fs::create_directories(stage);
+    const int64_t n = r.motion.size(0);
+    if (n == 1) {
+      write_one(stage, r, 0);
+    } else {
+      for (int64_t k = 0; k < n; ++k) {
+        fs::path d = stage / fmt::format("sample_{}", k);
+        fs::create_directories(d);
+        write_one(d, r, k);
+      }
+    }
+    io::Json report = io::Json::object();
+    report.set("command", "generate");
+    report.set("text", cfg.text);
+    report.set("seed", cfg.seed);
+    report.set("frames", r.motion.size(1));
+    report.set("num_samples", n);
+    io::Json timings = io::Json::object();
+    timings.set("load_s", r.seconds_load);
+    timings.set("text_s", r.seconds_text);
+    timings.set("sample_s", r.seconds_sample);
+    timings.set("steps", static_cast<int64_t>(r.steps.size()));
+    report.set("timings", timings);
+    report.set("versions", versions_json());
+    report.set("config", config_to_json(cfg));
+    for (const auto& kv : extra_report.is_object() ? extra_report.as_object() : io::Json::Object{})
+      report.set(kv.first, kv.second);
+    io::write_json((stage / "report.json").string(), report);
+    io::save_config((stage / "config.yaml").string(), cfg);
+    // Move every staged entry into place.
+    fs::create_directories(out);
+    for (const auto& e : fs::directory_iterator(stage)) {
+      fs::path dst = out / e.path().filename();
+      fs::remove_all(dst, ec);
+      fs::rename(e.path(), dst);
+    }
+    fs::remove_all(stage, ec);
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(stage, ec);
+    throw Error(fmt::format("{}: cannot write the output folder: {}", out_dir, e.what()));
+  } catch (...) {
+    fs::remove_all(stage, ec);
+    throw;
+  }
+}
+
+}  // namespace lf::experiment

@@ -1,0 +1,73 @@
+// lf/experiment/generate.h — `lf generate`: text (and, next, trajectory) -> two-person motion.
+// GenerateConfig composes the model and diffusion configs with the run's inputs; generate()
+// returns the result; write_generation() writes the run folder atomically:
+//   motion.npy  (T, 2, 262) float32 denormalised (sample k in sample_k/ when num_samples > 1)
+//   joints.npy  (2, T, 22, 3) float32 metres, Y up (the 66 position channels per person)
+//   report.json config, seed, timings, versions, per-step info
+//   config.yaml the resolved config (reading it back reproduces the run)
+#pragma once
+
+#include <torch/torch.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lf/core/config.h"
+#include "lf/diffusion/config.h"
+#include "lf/io/json.h"
+#include "lf/model/config.h"
+
+namespace lf::experiment {
+
+/// Where lf finds the files a generation needs.
+struct AssetsConfig : Config {
+  std::string checkpoint;  ///< tensor archive from scripts/convert_intergen.py
+  std::string vocab = "../shared/data/clip/bpe_simple_vocab_16e6.txt.gz";
+  std::string mean = "../shared/data/stats/interhuman_262/global_mean.npy";
+  std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
+  void visit_fields(FieldVisitor& v) override;
+};
+
+struct GenerateConfig : Config {
+  model::ModelConfig model;
+  diffusion::DiffusionConfig diffusion;
+  AssetsConfig assets;
+  std::string text = "Two people are dancing together.";
+  int64_t length = 210;       ///< frames at 30 fps
+  int64_t num_samples = 1;
+  int64_t seed = 0;
+  std::string noise;          ///< optional NPY with x_T (N, T, 524) normalised; overrides seed noise
+  std::string device = "cpu";
+  int64_t threads = 0;        ///< intra-op threads (0 = LibTorch default)
+  void visit_fields(FieldVisitor& v) override;
+  void validate() const override;
+};
+
+struct StepRecord {
+  int64_t iteration, t;
+  double seconds;
+};
+
+struct GenerateResult {
+  torch::Tensor motion_normalised;  ///< (N, T, 524)
+  torch::Tensor motion;             ///< (N, T, 2, 262) denormalised
+  torch::Tensor joints;             ///< (N, 2, T, 22, 3)
+  std::vector<StepRecord> steps;
+  double seconds_load = 0, seconds_text = 0, seconds_sample = 0;
+};
+
+/// Progress callback: (step done, total steps).
+using ProgressFn = std::function<void(int64_t, int64_t)>;
+
+GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress = nullptr);
+
+/// Writes the run folder (see the header comment). Files are staged in a temporary folder next
+/// to `out_dir` and moved into place only when all are written.
+void write_generation(const std::string& out_dir, GenerateConfig& cfg, const GenerateResult& r,
+                      const io::Json& extra_report = io::Json::object());
+
+/// Versions block for reports: lf, libtorch, device.
+io::Json versions_json();
+
+}  // namespace lf::experiment

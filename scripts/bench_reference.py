@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""Times a PyTorch (python) InterGen denoiser call on this machine, as the baseline for apps/bench.
+
+Builds the InterGen denoiser structure from the spec (docs/model.md) with torch.nn modules —
+nn.MultiheadAttention(batch_first, add_zero_attn=True), AdaLN (LayerNorm without affine, eps 1e-6),
+exact-GELU FFN, 8 cooperative blocks of width 1024 shared by both persons — with random weights,
+and times one call at the classifier-free-guidance batch (2 x batch) under torch.no_grad().
+
+    python3 scripts/bench_reference.py [--threads 2] [--frames 210] [--iters 3] [--layers 8] [--latent 1024]
+
+Prints one JSON line: {"torch": ..., "threads": ..., "denoiser_call_s": median}.
+"""
+import argparse
+import json
+import math
+import sys
+import time
+
+try:
+    import torch
+    import torch.nn as nn
+except ImportError as e:  # pragma: no cover
+    sys.exit(f"bench_reference: error: cannot import torch ({e})")
+
+
+class AdaLN(nn.Module):
+    def __init__(self, d):
+        super().__init__()
+        self.emb_layers = nn.Sequential(nn.SiLU(), nn.Linear(d, 2 * d))
+        self.norm = nn.LayerNorm(d, elementwise_affine=False, eps=1e-6)
+
+    def forward(self, h, emb):
+        scale, shift = self.emb_layers(emb).unsqueeze(1).chunk(2, dim=-1)
+        return self.norm(h) * (1 + scale) + shift
+
+
+class Block(nn.Module):
+    def __init__(self, d, heads, ff):
+        super().__init__()
+        self.sa_norm, self.ca_norm, self.xf_norm, self.ffn_norm = AdaLN(d), AdaLN(d), AdaLN(d), AdaLN(d)
+        self.sa = nn.MultiheadAttention(d, heads, batch_first=True, add_zero_attn=True)
+        self.ca = nn.MultiheadAttention(d, heads, batch_first=True, add_zero_attn=True)
+        self.linear1, self.linear2 = nn.Linear(d, ff), nn.Linear(ff, d)
+
+    def forward(self, x, y, emb):
+        xn = self.sa_norm(x, emb)
+        h1 = x + self.sa(xn, xn, xn, need_weights=False)[0]
+        q, kv = self.ca_norm(h1, emb), self.xf_norm(y, emb)
+        h2 = h1 + self.ca(q, kv, kv, need_weights=False)[0]
+        return h2 + self.linear2(nn.functional.gelu(self.linear1(self.ffn_norm(h2, emb))))
+
+
+class Denoiser(nn.Module):
+    def __init__(self, layers, d, heads, ff, feats=262, text=768):
+        super().__init__()
+        pe = torch.zeros(5000, d)
+        pos = torch.arange(5000).float()[:, None]
+        div = torch.exp(torch.arange(0, d, 2).float() * (-math.log(10000.0) / d))
+        pe[:, 0::2], pe[:, 1::2] = torch.sin(pos * div), torch.cos(pos * div)
+        self.register_buffer("pe", pe)
+        self.time_embed = nn.Sequential(nn.Linear(d, d), nn.SiLU(), nn.Linear(d, d))
+        self.motion_embed, self.text_embed = nn.Linear(feats, d), nn.Linear(text, d)
+        self.blocks = nn.ModuleList(Block(d, heads, ff) for _ in range(layers))
+        self.out = nn.Linear(d, feats)
+        self.feats = feats
+
+    def forward(self, x, t, cond):
+        T = x.shape[1]
+        emb = self.time_embed(self.pe[t]) + self.text_embed(cond)
+        a = self.motion_embed(x[..., : self.feats]) + self.pe[:T]
+        b = self.motion_embed(x[..., self.feats:]) + self.pe[:T]
+        for blk in self.blocks:
+            a, b = blk(a, b, emb), blk(b, a, emb)
+        return torch.cat([self.out(a), self.out(b)], -1)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--frames", type=int, default=210)
+    ap.add_argument("--batch", type=int, default=1)
+    ap.add_argument("--iters", type=int, default=3)
+    ap.add_argument("--layers", type=int, default=8)
+    ap.add_argument("--latent", type=int, default=1024)
+    ap.add_argument("--heads", type=int, default=8)
+    ap.add_argument("--ff", type=int, default=2048)
+    a = ap.parse_args()
+    torch.set_num_threads(a.threads)
+    torch.manual_seed(0)
+    net = Denoiser(a.layers, a.latent, a.heads, a.ff).eval()
+    B = 2 * a.batch
+    x, t, c = torch.randn(B, a.frames, 524), torch.full((B,), 500), torch.randn(B, 768)
+    times = []
+    with torch.no_grad():
+        for i in range(a.iters + 1):
+            t0 = time.perf_counter()
+            net(x, t, c)
+            if i:  # first call is warm-up
+                times.append(time.perf_counter() - t0)
+    times.sort()
+    print(json.dumps({"torch": torch.__version__, "threads": a.threads, "frames": a.frames, "cfg_batch": B,
+                      "denoiser_call_s": times[len(times) // 2]}))
+
+
+if __name__ == "__main__":
+    main()

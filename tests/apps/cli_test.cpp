@@ -1,0 +1,176 @@
+// End-to-end tests of the lf program: verify-reference on the golden set (and on a corrupted
+// copy, which must fail), generate with the golden tiny weights, and the error contract
+// (one clear line, exit code 2, no partial output).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "lf/io/json.h"
+#include "lf/io/npy.h"
+#include "tests/support/testing.h"
+
+namespace fs = std::filesystem;
+using lf::test::shared_path;
+using lf::test::source_path;
+
+namespace {
+
+struct RunResult {
+  int code;
+  std::string out;  // stdout + stderr
+};
+
+RunResult run(const std::string& args) {
+  std::string cmd = std::string(LF_CLI_PATH) + " " + args + " 2>&1";
+  RunResult r{-1, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string golden() { return shared_path("golden/intergen-tiny"); }
+
+/// Converts the golden checkpoint once per test binary.
+const std::string& converted_tiny() {
+  static std::string path = [] {
+    static lf::test::TempDir dir;
+    std::string out = dir.file("tiny.pt");
+    std::string py = LF_PYTHON;  // found by CMake (tests/model/find_python_torch.cmake)
+    std::string cmd = py + " " + source_path("scripts/convert_intergen.py") + " " + golden() + "/checkpoint.ckpt " + out +
+                      " > /dev/null";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return out;
+  }();
+  return path;
+}
+
+TEST(Cli, VerifyReferencePassesEveryGoldenCase) {
+  RunResult r = run("verify-reference " + golden());
+  std::smatch m;
+#ifdef LF_HAVE_UTF8PROC
+  EXPECT_EQ(r.code, 0) << r.out;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("(\\d+) passed, 0 failed"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\ntokens +max_abs .* PASS  123/123 prompts exact"))) << r.out;
+#else
+  // Built without utf8proc: only the Unicode prompts of the token case can differ.
+  EXPECT_EQ(r.code, 1) << r.out;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("(\\d+) passed, 1 failed"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\ntokens +max_abs .* FAIL"))) << r.out;
+#endif
+  EXPECT_GE(std::stoi(m[1]), 18) << r.out;
+  for (const char* c : {"text_cond", "denoiser_mask", "denoiser_nomask", "ddim_out", "proc_out_p2"})
+    EXPECT_TRUE(std::regex_search(r.out, std::regex(std::string("\\n") + c + " +max_abs .* PASS"))) << c << "\n" << r.out;
+}
+
+TEST(Cli, VerifyReferenceFailsOnACorruptedGoldenAndOnAnEmptyDir) {
+  lf::test::TempDir tmp;
+  fs::path d = fs::path(tmp.path()) / "g";
+  fs::create_directories(d);
+  for (const char* f : {"config.yaml", "checkpoint.ckpt", "den_x.npy", "den_t.npy", "den_cond.npy",
+                        "den_out_nomask.npy", "schedule_betas.npy"})
+    fs::copy_file(fs::path(golden()) / f, d / f);
+  auto out = lf::io::read_npy((d / "den_out_nomask.npy").string());
+  out[0][3][7] += 0.01;  // one element off by 1e-2 > tolerance 1e-4
+  lf::io::write_npy((d / "den_out_nomask.npy").string(), out);
+  RunResult r = run("verify-reference " + d.string());
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("denoiser_nomask +max_abs 1\\.0\\d*e-02 .* FAIL"))) << r.out;
+  EXPECT_NE(r.out.find("1 passed, 1 failed"), std::string::npos) << r.out;  // schedule_betas passes
+
+  fs::path empty = fs::path(tmp.path()) / "empty";
+  fs::create_directories(empty);
+  fs::copy_file(fs::path(golden()) / "config.yaml", empty / "config.yaml");
+  RunResult e = run("verify-reference " + empty.string());
+  EXPECT_EQ(e.code, 1) << e.out;
+  EXPECT_NE(e.out.find("0 passed, 0 failed"), std::string::npos) << e.out;
+}
+
+TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {
+  lf::test::TempDir tmp;
+  std::string out = tmp.file("run");
+  RunResult r = run("generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
+              " --set length=24 --set diffusion.strategy=ddim5 --seed 7 --quiet --text 'Two people: hug # tightly'" +
+              " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto motion = lf::io::read_npy(out + "/motion.npy");
+  auto joints = lf::io::read_npy(out + "/joints.npy");
+  EXPECT_EQ(motion.sizes(), (std::vector<int64_t>{24, 2, 262}));
+  EXPECT_EQ(joints.sizes(), (std::vector<int64_t>{2, 24, 22, 3}));
+  // joints are the 66 position channels of each person.
+  EXPECT_TRUE(torch::equal(joints[1][5].reshape(-1), motion[5][1].slice(0, 0, 66)));
+  EXPECT_TRUE(torch::isfinite(motion).all().item<bool>());
+  auto rep = lf::io::read_json(out + "/report.json");
+  EXPECT_EQ(rep.at("text").as_string(), "Two people: hug # tightly");
+  EXPECT_EQ(rep.at("seed").as_int(), 7);
+  EXPECT_EQ(rep.at("timings").at("steps").as_int(), 5);
+  EXPECT_EQ(rep.at("config").at("diffusion").at("strategy").as_string(), "ddim5");
+  EXPECT_TRUE(rep.at("versions").contains("libtorch"));
+  // The resolved config reproduces the run bit for bit.
+  std::string out2 = tmp.file("run2");
+  RunResult r2 = run("generate --config " + out + "/config.yaml --quiet --out " + out2);
+  ASSERT_EQ(r2.code, 0) << r2.out;
+  EXPECT_TRUE(torch::equal(motion, lf::io::read_npy(out2 + "/motion.npy")));
+  // Another seed gives another motion.
+  std::string out3 = tmp.file("run3");
+  ASSERT_EQ(run("generate --config " + out + "/config.yaml --seed 8 --quiet --out " + out3).code, 0);
+  EXPECT_FALSE(torch::equal(motion, lf::io::read_npy(out3 + "/motion.npy")));
+}
+
+TEST(Cli, BadInputsGiveOneClearLineExitTwoAndNoOutput) {
+  lf::test::TempDir tmp;
+  std::string out = tmp.file("never");
+  struct Case {
+    std::string args, expect;
+  };
+  std::vector<Case> cases = {
+      {"generate --set diffusion.stpes=3", "diffusion.stpes"},
+      {"generate --set length=abc", "length"},
+      {"generate --set length=0", "expected an integer in [1, 5000]"},
+      {"generate --bogus", "unknown flag '--bogus'"},
+      {"generate --config /nonexistent.yaml", "/nonexistent.yaml"},
+      {"generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint /nonexistent.pt", "/nonexistent.pt"},
+      {"generate --config " + source_path("configs/generate/tiny.yaml") + " --set assets.vocab=/no/vocab.gz", "/no/vocab.gz"},
+      {"verify-reference /nonexistent_dir", "/nonexistent_dir: not a directory"},
+      {"nosuchcommand", "unknown command 'nosuchcommand'"},
+  };
+  for (const auto& c : cases) {
+    bool gen = c.args.rfind("generate", 0) == 0;
+    RunResult r = run(c.args + (gen ? " --out " + out : ""));
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  // A checkpoint that does not fit the config names the problem tensors.
+  RunResult r = run("generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
+              " --set model.latent_dim=32 --out " + out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("decoder.net.motion_embed.weight"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, HelpListsEveryConfigKeyWithDefaults) {
+  RunResult r = run("generate --help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* k : {"model.num_layers (int, default 8)", "diffusion.cfg_weight (real, default 3.5)",
+                        "assets.checkpoint", "length (int, default 210)", "--set", "exit codes"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+  EXPECT_EQ(run("info --help").code, 0);
+  EXPECT_EQ(run("verify-reference --help").code, 0);
+  RunResult info = run("info --config " + source_path("configs/model/tiny.yaml") + " --checkpoint " + converted_tiny());
+  EXPECT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("106 tensors"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("loads into the configured model: yes"), std::string::npos) << info.out;
+}
+
+}  // namespace
