@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/deps.sh
 lf_install_deps
-lf_build build >/dev/null
+lf_build build lf_cli >/dev/null
 
 SHARED="${LF_SHARED_DIR:-../shared}"
 GOLDEN="$SHARED/golden/intergen-tiny"
@@ -18,7 +18,7 @@ args=("$@")
 if [ ${#args[@]} -eq 0 ]; then
   [ -f "$GOLDEN/checkpoint.ckpt" ] || { echo "demo: $GOLDEN/checkpoint.ckpt not found (set LF_SHARED_DIR, or pass --checkpoint FILE --config FILE)" >&2; exit 2; }
   mkdir -p out
-  [ -f out/intergen-tiny.pt ] || python3 scripts/convert_intergen.py "$GOLDEN/checkpoint.ckpt" out/intergen-tiny.pt
+  [ -f out/intergen-tiny.pt ] || "$(lf_python)" scripts/convert_intergen.py "$GOLDEN/checkpoint.ckpt" out/intergen-tiny.pt
   args=(--config configs/generate/tiny.yaml --checkpoint out/intergen-tiny.pt)
 fi
 ./build/apps/lf/lf generate "${args[@]}" --text "Two people are dancing together." --out out/demo

@@ -25,11 +25,24 @@ lf_install_deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 }
 
-# lf_build [build-dir]: configure (once) and build everything, reusing an existing build.
+# lf_build [build-dir] [target...]: configure (once) and build (everything by default),
+# reusing an existing build.
 lf_build() {
   local dir="${1:-build}"
-  local jobs
+  shift || true
+  local jobs targets=()
   jobs="$(nproc 2>/dev/null || echo 2)"
+  for t in "$@"; do targets+=(--target "$t"); done
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DLF_WARNINGS_AS_ERRORS=ON >/dev/null
-  cmake --build "$dir" -j"$jobs"
+  cmake --build "$dir" -j"$jobs" "${targets[@]}"
+}
+
+# lf_python: prints a python3 that can import torch ($LF_PYTHON, python3 on PATH, /usr/bin/python3).
+lf_python() {
+  local c
+  for c in "${LF_PYTHON:-}" python3 /usr/bin/python3; do
+    [ -n "$c" ] && "$c" -c "import torch" >/dev/null 2>&1 && { echo "$c"; return 0; }
+  done
+  echo "lf: no python3 with torch found (install python3-torch or set LF_PYTHON)" >&2
+  return 1
 }

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# scripts/gpu_check.sh — build and test lf against the libtorch inside the machine's PyTorch wheel
+# (CUDA), then check CPU/CUDA agreement and benchmark on the GPU. Used on the GPU machine
+# (docs/building.md); needs a folder with the shared goldens/data: LF_SHARED_DIR (default ../shared).
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export LF_SHARED_DIR="${LF_SHARED_DIR:-$(cd ../shared && pwd)}"
+export LF_PYTHON="${LF_PYTHON:-$(command -v python3)}"
+B="${LF_GPU_BUILD:-build-gpu}"
+OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
+PREFIX="$("$LF_PYTHON" -c 'import torch;print(torch.utils.cmake_prefix_path)')"
+echo "== machine: $(nproc) cores; $("$LF_PYTHON" -c 'import torch;print("torch", torch.__version__, "cuda", torch.version.cuda, torch.cuda.get_device_name(0) if torch.cuda.is_available() else "no gpu")')"
+cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
+  -DLF_PYTHON="$LF_PYTHON" -DLF_WARNINGS_AS_ERRORS=OFF > "$OUT/configure.log" 2>&1 || { tail -40 "$OUT/configure.log"; exit 1; }
+grep -E "^-- lf:" "$OUT/configure.log"
+cmake --build "$B" -j"$(nproc)" > "$OUT/build.log" 2>&1 || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
+echo "== build ok; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
+ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
+grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
+"$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | tail -3
+"$LF_PYTHON" scripts/convert_intergen.py "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" "$B/tiny.pt" > /dev/null
+for dev in cpu cuda; do
+  "$B/apps/lf/lf" generate --config configs/generate/tiny.yaml --checkpoint "$B/tiny.pt" --quiet \
+    --set assets.vocab="$LF_SHARED_DIR/data/clip/bpe_simple_vocab_16e6.txt.gz" \
+    --set assets.mean="$LF_SHARED_DIR/data/stats/interhuman_262/global_mean.npy" \
+    --set assets.std="$LF_SHARED_DIR/data/stats/interhuman_262/global_std.npy" --set device=$dev --out "$B/gen_$dev"
+done
+"$LF_PYTHON" -c "import numpy as n,sys;a,b=[n.load(sys.argv[i]+'/motion.npy') for i in (1,2)];print('== cpu vs cuda generate (tiny, 50 steps): max abs diff',abs(a-b).max(),'max |x|',abs(a).max())" "$B/gen_cpu" "$B/gen_cuda"
+echo "== bench (full-size InterGen, random weights)"
+"$B/apps/bench/lf_bench" --device cuda --iters 10 --sample-steps 50
+"$B/apps/bench/lf_bench" --device cuda --iters 5 --batch 8
+"$LF_PYTHON" scripts/bench_reference.py --threads 1 --iters 1 --frames 8 --layers 1 > /dev/null && echo "== bench_reference.py runs"
