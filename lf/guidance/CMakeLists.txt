@@ -1,0 +1,12 @@
+lf_add_library(guidance
+  SOURCES
+    adapter.cpp
+    capsule.cpp
+    chain.cpp
+    config.cpp
+    ksa_losses.cpp
+    pace_controller.cpp
+    shapes.cpp
+    trajectory.cpp
+    trajectory_io.cpp
+  DEPS lf::core lf::io lf::motion lf::diffusion)

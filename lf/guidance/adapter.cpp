@@ -1,0 +1,116 @@
+#include "lf/guidance/adapter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "lf/core/error.h"
+#include "lf/guidance/capsule.h"
+#include "lf/guidance/ksa_losses.h"
+#include "lf/guidance/pace_controller.h"
+#include "lf/motion/features.h"
+
+namespace lf::guidance {
+namespace {
+
+using lf::motion::kFeatDim;
+constexpr int64_t kCoords = 3;
+constexpr double kMinHorizontal = 1e-6;  // below this the leader→follower direction is undefined (m)
+
+}  // namespace
+
+Adapter::Adapter(AdapterConfig cfg, int64_t leader, lf::motion::Normalizer normalizer,
+                 const std::vector<int64_t>& timestep_map, int64_t diffusion_steps)
+    : cfg_(std::move(cfg)), leader_(leader), follower_(1 - leader), norm_(std::move(normalizer)) {
+  cfg_.validate();
+  LF_CHECK(leader == 0 || leader == 1, "adapter: leader person: got {}, expected 0 or 1 (one leader)", leader);
+  auto in = window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps);
+  std::vector<int64_t> ks;  // in loop order: k descending
+  for (int64_t k = static_cast<int64_t>(in.size()) - 1; k >= 0; --k)
+    if (in[static_cast<size_t>(k)]) ks.push_back(k);
+  const int64_t n = static_cast<int64_t>(ks.size());
+  const int64_t m = std::min<int64_t>(cfg_.num_steps, n);
+  for (int64_t i = 0; i < m; ++i) {
+    int64_t idx = m == 1 ? (n - 1) / 2 : static_cast<int64_t>(std::lround(static_cast<double>(i) * (n - 1) / (m - 1)));
+    if (steps_.empty() || steps_.back() != ks[static_cast<size_t>(idx)]) steps_.push_back(ks[static_cast<size_t>(idx)]);
+  }
+}
+
+torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames) const {
+  // ja, jb (T, 22, 3); frames (T) bool: frames the joint terms count on.
+  auto l_joint = joint_hinge_loss(ja, jb, cfg_.delta, frames) +
+                 capsule_hinge_loss(ja, jb, cfg_.capsules, cfg_.capsule_margin, frames);
+  if (cfg_.lambda_velocity == 0 || ja.size(0) < 2) return l_joint;
+  return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames);
+}
+
+torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) const {
+  LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
+  const auto dev = x0.device();
+  auto std_all = norm_.std().to(dev, torch::kFloat32);
+  auto out = x0.clone();                                                          // (B, T, 524)
+  AdapterResult r;
+  for (int64_t b = 0; b < x0.size(0); ++b) {
+    auto fa = norm_.denormalize(x0[b].narrow(-1, leader_ * kFeatDim, kFeatDim));  // (T, 262)
+    auto fb = norm_.denormalize(x0[b].narrow(-1, follower_ * kFeatDim, kFeatDim));
+    auto ja = lf::motion::positions(fa).detach();                                 // (T, 22, 3)
+    auto jb = lf::motion::positions(fb).detach();
+    auto pen = penetration(ja, jb, cfg_.capsules);
+    auto colliding = pen.colliding;                                               // (T) bool
+    const int64_t before = colliding.sum().item<int64_t>();
+    r.collision_frames_before += before;
+    if (before == 0) continue;
+    auto cf = colliding.to(torch::kFloat32).unsqueeze(-1);                        // (T, 1)
+    // Reverse motion: along the horizontal leader→follower root direction by depth + push_m.
+    auto dir = jb.select(-2, 0) - ja.select(-2, 0);                               // (T, 3)
+    dir.select(-1, 1).zero_();
+    auto len = dir.norm(2, -1, true);                                             // (T, 1)
+    auto fallback = torch::zeros_like(dir);
+    fallback.select(-1, 0).fill_(1.0);
+    dir = torch::where(len > kMinHorizontal, dir / len.clamp_min(kMinHorizontal), fallback);
+    auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;      // (T, 3)
+    auto horiz = torch::ones({kCoords}, dir.options());
+    horiz[1] = 0;
+    torch::Tensor off_final;
+    {
+      torch::AutoGradMode enable(true);
+      auto var = torch::zeros_like(push).requires_grad_(true);                    // (T, 3) metres
+      torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
+      auto offset = [&]() { return push + var * horiz * cf; };
+      r.loss_before += loss(ja, jb + offset().unsqueeze(-2), colliding).item<double>();
+      for (int64_t i = 0; i < cfg_.iters; ++i) {
+        opt.zero_grad();
+        auto l = loss(ja, jb + offset().unsqueeze(-2), colliding);
+        l.backward();
+        opt.step();
+      }
+      off_final = offset().detach();
+      r.loss_after += loss(ja, jb + off_final.unsqueeze(-2), colliding).item<double>();
+    }
+    auto fb_new = out[b].narrow(-1, follower_ * kFeatDim, kFeatDim);              // (T, 262) view
+    fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);
+    auto jb_new = lf::motion::positions(norm_.denormalize(fb_new));
+    r.collision_frames_after += penetration(ja, jb_new, cfg_.capsules).colliding.sum().item<int64_t>();
+  }
+  if (result) *result = r;
+  return out;
+}
+
+void Adapter::after_model(lf::diffusion::StepState& s) {
+  if (std::find(steps_.begin(), steps_.end(), s.k) == steps_.end()) return;
+  AdapterResult r;
+  s.x0 = adapt(s.x0, &r);
+  StepStats st;
+  st.term = "adapter";
+  st.iteration = s.iteration;
+  st.k = s.k;
+  st.t = s.t;
+  st.optimised = r.collision_frames_before > 0;
+  st.loss_before = r.loss_before;
+  st.loss_after = r.loss_after;
+  st.collision_frames_before = r.collision_frames_before;
+  st.collision_frames_after = r.collision_frames_after;
+  stats_.push_back(st);
+}
+
+}  // namespace lf::guidance

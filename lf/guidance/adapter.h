@@ -1,0 +1,54 @@
+// lf/guidance/adapter.h — the Kinematic Synchronization Adapter (paper §3.3, eqs. 3–7; issue 4 §3) as
+// a diffusion StepHook acting on the predicted x0 at `num_steps` steps spread evenly inside its
+// window: capsule collision test between leader and follower; on collision, "reverse motion" (push
+// the follower's colliding frames apart horizontally by the penetration depth + push_m), then Adam
+// on the follower's per-frame horizontal offsets of the colliding frames against
+// L_joint (joint_hinge_loss + capsule_hinge_loss) + lambda_velocity * L_velocity. Only the
+// follower's 262 channels are written; the leader's are left bit for bit.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "lf/diffusion/sampler.h"
+#include "lf/guidance/config.h"
+#include "lf/motion/normalizer.h"
+
+namespace lf::guidance {
+
+struct AdapterResult {
+  int64_t collision_frames_before = 0;  ///< summed over the batch
+  int64_t collision_frames_after = 0;
+  double loss_before = 0;               ///< S before the optimisation (after the push)
+  double loss_after = 0;
+};
+
+class Adapter : public lf::diffusion::StepHook {
+ public:
+  /// leader: 0 (person 1) or 1 (person 2); the other person is the follower. timestep_map /
+  /// diffusion_steps as for the PaceController.
+  Adapter(AdapterConfig cfg, int64_t leader, lf::motion::Normalizer normalizer,
+          const std::vector<int64_t>& timestep_map, int64_t diffusion_steps);
+
+  void after_model(lf::diffusion::StepState& s) override;
+
+  /// One adapter pass on a normalised pair x0 (B, T, 524); returns the edited x0 (B, T, 524).
+  torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr) const;
+
+  const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
+  const std::vector<StepStats>& stats() const { return stats_; }
+  void clear_stats() { stats_.clear(); }
+
+ private:
+  torch::Tensor loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames) const;
+
+  AdapterConfig cfg_;
+  int64_t leader_, follower_;
+  lf::motion::Normalizer norm_;
+  std::vector<int64_t> steps_;
+  std::vector<StepStats> stats_;
+};
+
+}  // namespace lf::guidance

@@ -1,0 +1,69 @@
+#include "lf/guidance/chain.h"
+
+#include <algorithm>
+
+#include "lf/core/error.h"
+
+namespace lf::guidance {
+
+PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std::string& leader, int64_t batch) {
+  auto leaders = leader_persons(leader);
+  const size_t per = leaders.size();
+  LF_CHECK(batch > 0 && trajectories.size() == per * static_cast<size_t>(batch),
+           "guidance targets: got {} trajectories for batch {} and leader \"{}\", expected {}", trajectories.size(),
+           batch, leader, per * static_cast<size_t>(batch));
+  const int64_t T = trajectories.front().frames();
+  for (const auto& tr : trajectories) {
+    LF_CHECK(tr.frames() == T && tr.points.dim() == 2 && tr.points.size(1) == 3 && tr.mask.sizes() == tr.points.sizes(),
+             "guidance targets: every trajectory must be (T, 3) with a (T, 3) mask and T = {}, got {}", T,
+             lf::detail::shape_str(tr.points.sizes().vec()));
+  }
+  PaceTargets t;
+  t.points = torch::zeros({batch, 2, T, 3});
+  t.mask = torch::zeros({batch, 2, T, 3}, torch::kBool);
+  for (int64_t b = 0; b < batch; ++b) {
+    for (size_t i = 0; i < per; ++i) {
+      const auto& tr = trajectories[static_cast<size_t>(b) * per + i];
+      t.points[b][leaders[i]].copy_(tr.points.to(torch::kFloat32));
+      t.mask[b][leaders[i]].copy_(tr.mask.to(torch::kBool));
+    }
+  }
+  return t;
+}
+
+GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
+                             const lf::motion::Normalizer& normalizer, const std::vector<int64_t>& timestep_map,
+                             int64_t diffusion_steps, uint64_t seed) {
+  if (cfg.pace.enabled) {
+    pace_ = std::make_unique<PaceController>(cfg.pace, make_targets(trajectories, cfg.pace.leader, batch), normalizer,
+                                             timestep_map, diffusion_steps, seed);
+    terms_.push_back(pace_.get());
+  }
+  if (cfg.adapter.enabled) {
+    auto leaders = leader_persons(cfg.pace.leader);
+    LF_CHECK(leaders.size() == 1, "adapter.enabled: the adapter needs one leader and one follower, got pace.leader "
+                                  "\"{}\"; set pace.leader to 1 or 2 or disable the adapter",
+             cfg.pace.leader);
+    adapter_ = std::make_unique<Adapter>(cfg.adapter, leaders.front(), normalizer, timestep_map, diffusion_steps);
+    terms_.push_back(adapter_.get());
+  }
+}
+
+void GuidanceChain::before_model(lf::diffusion::StepState& s) {
+  for (auto* h : terms_) h->before_model(s);
+}
+
+void GuidanceChain::after_model(lf::diffusion::StepState& s) {
+  for (auto* h : terms_) h->after_model(s);
+}
+
+std::vector<StepStats> GuidanceChain::stats() const {
+  std::vector<StepStats> all;
+  if (pace_) all = pace_->stats();
+  if (adapter_) all.insert(all.end(), adapter_->stats().begin(), adapter_->stats().end());
+  std::stable_sort(all.begin(), all.end(),
+                   [](const StepStats& a, const StepStats& b) { return a.iteration < b.iteration; });
+  return all;
+}
+
+}  // namespace lf::guidance

@@ -1,0 +1,48 @@
+// lf/guidance/chain.h — GuidanceChain: the StepHook that owns the enabled Leader–Follower terms in
+// order (Pace Controller, then Kinematic Synchronization Adapter), built from a GuidanceConfig, the
+// leader targets and the Normalizer, and gathers their per-step statistics. With every term
+// disabled it does nothing (the sampler's output is bit-identical to unguided sampling).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "lf/diffusion/sampler.h"
+#include "lf/guidance/adapter.h"
+#include "lf/guidance/config.h"
+#include "lf/guidance/pace_controller.h"
+#include "lf/guidance/trajectory.h"
+#include "lf/motion/normalizer.h"
+
+namespace lf::guidance {
+
+/// PaceTargets (B, 2, T, 3) from per-sample trajectories of T frames each. leader "1" / "2": one
+/// Trajectory per sample (B of them); "both": 2B, sample b's person p at index 2b + p.
+PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std::string& leader, int64_t batch);
+
+class GuidanceChain : public lf::diffusion::StepHook {
+ public:
+  /// timestep_map: the sampling schedule's k -> original t; diffusion_steps: the training T.
+  GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
+                const lf::motion::Normalizer& normalizer, const std::vector<int64_t>& timestep_map,
+                int64_t diffusion_steps, uint64_t seed = 0);
+
+  void before_model(lf::diffusion::StepState& s) override;
+  void after_model(lf::diffusion::StepState& s) override;
+
+  bool empty() const { return terms_.empty(); }
+  PaceController* pace() { return pace_.get(); }  ///< null when disabled
+  Adapter* adapter() { return adapter_.get(); }   ///< null when disabled
+  /// Every term's records in step order (pace before adapter within a step).
+  std::vector<StepStats> stats() const;
+
+ private:
+  std::unique_ptr<PaceController> pace_;
+  std::unique_ptr<Adapter> adapter_;
+  std::vector<lf::diffusion::StepHook*> terms_;  ///< enabled terms, in order
+};
+
+}  // namespace lf::guidance

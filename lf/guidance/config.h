@@ -1,0 +1,79 @@
+// lf/guidance/config.h — the configuration of the Leader–Follower guidance terms (issue 4 §2–3):
+// PaceControllerConfig (trajectory replacement + x0 optimisation for the leader), AdapterConfig (the
+// Kinematic Synchronization Adapter for the follower) and GuidanceConfig (both, in chain order), plus
+// the shared denoising-window helper and the per-step statistics record every term appends to.
+//
+// Windows are two numbers {hi, lo} with hi >= lo, inclusive on both ends:
+//   window_unit "fraction": hi >= t / diffusion_steps >= lo  (t = original timestep the net sees;
+//                           {0.7, 0.3} = original t in [300, 700] for 1000 steps, the paper's mid stage)
+//   window_unit "step":     hi >= k >= lo for the respaced step index k (S-1 at the first, noisiest
+//                           step, 0 at the last).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lf/core/config.h"
+#include "lf/guidance/capsule.h"
+
+namespace lf::guidance {
+
+struct PaceControllerConfig : lf::Config {
+  bool enabled = true;
+  std::string leader = "1";                ///< "1", "2" or "both"
+  std::vector<double> window{0.7, 0.3};    ///< {hi, lo}, see window_unit
+  std::string window_unit = "fraction";    ///< "fraction" | "step"
+  std::string mode = "rigid";              ///< "root" | "rigid"
+  bool noised_target = true;               ///< q_sample the target to the step's level before blending
+  int64_t opt_iters = 10;                  ///< optimiser iterations on x0 per step (0 = no optimisation)
+  double opt_lr = 0.4;                     ///< learning rate (SGD on the summed squared error: the
+                                           ///< residual shrinks by |1 - 2 lr| per iteration)
+  std::string optimizer = "sgd";           ///< "sgd" | "adam" (Adam's steps are ~lr metres each)
+  std::string opt_steps = "all";           ///< "all" | "window": steps at which x0 is optimised
+  void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+};
+
+struct AdapterConfig : lf::Config {
+  bool enabled = true;
+  std::vector<double> window{0.7, 0.3};    ///< {hi, lo} (same units as window_unit)
+  std::string window_unit = "fraction";    ///< "fraction" | "step"
+  int64_t num_steps = 3;                   ///< steps, evenly spread inside the window, where it runs
+  double delta = 0.2;                      ///< L_joint hinge distance between same-index joints (m)
+  double capsule_margin = 0.02;            ///< extra clearance in the capsule hinge loss (m)
+  double lambda_velocity = 0.1;            ///< weight of L_velocity (velocity similarity penalty)
+  int64_t iters = 30;                      ///< optimiser iterations on the follower per run
+  double lr = 0.02;                        ///< Adam learning rate (m) on the follower's offsets
+  double push_m = 0.05;                    ///< reverse-motion margin added to the penetration depth (m)
+  CapsuleConfig capsules;
+  void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+};
+
+struct GuidanceConfig : lf::Config {
+  PaceControllerConfig pace;
+  AdapterConfig adapter;
+  void visit_fields(lf::FieldVisitor& v) override;
+};
+
+/// Which respaced steps k (index k of the result) lie inside `window`. timestep_map: the sampling
+/// schedule's k -> original t; diffusion_steps: the training T. Throws on a malformed window.
+std::vector<bool> window_steps(const std::vector<double>& window, const std::string& window_unit,
+                               const std::vector<int64_t>& timestep_map, int64_t diffusion_steps);
+
+/// One record per term and step that did something.
+struct StepStats {
+  std::string term;               ///< "pace" | "adapter"
+  int64_t iteration = 0, k = 0, t = 0;
+  bool replaced = false;          ///< pace: x_t replacement ran at this step
+  bool optimised = false;         ///< x0 optimisation ran at this step
+  double loss_before = 0;         ///< pace: root MSE (m^2) before; adapter: S = L_joint + lambda L_vel
+  double loss_after = 0;
+  double traj_err_before_m = 0;   ///< pace: mean root distance to the target over constrained frames
+  double traj_err_after_m = 0;
+  int64_t collision_frames_before = 0;  ///< adapter: colliding frames summed over the batch
+  int64_t collision_frames_after = 0;
+};
+
+}  // namespace lf::guidance

@@ -1,0 +1,66 @@
+// lf/guidance/pace_controller.h — the Pace Controller (paper §3.2, Algorithm 1; issue 4 §2) as a
+// diffusion StepHook: inside its window it replaces the leader's trajectory part of x_t by the
+// target (before the model call), and at every step (or only in the window) it optimises the
+// leader's predicted x0 against the target with autograd (after the model call). Also owns the
+// feature-space edits shared with the adapter (a per-frame root offset applied to the root only,
+// or rigidly to all 22 joints with consistent velocities).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "lf/diffusion/sampler.h"
+#include "lf/guidance/config.h"
+#include "lf/motion/normalizer.h"
+
+namespace lf::guidance {
+
+/// Per-person root targets of a batch. Rows of persons that are not leaders are ignored.
+struct PaceTargets {
+  torch::Tensor points;  ///< (B, 2, T, 3) float32 metres, root (joint 0) path per person
+  torch::Tensor mask;    ///< (B, 2, T, 3) bool: constrained coordinates
+};
+
+/// Leader persons (0 = person 1, 1 = person 2) of a leader setting "1" | "2" | "both".
+std::vector<int64_t> leader_persons(const std::string& leader);
+
+/// The denormalised-feature change of moving a person by a per-frame offset.
+/// offset (..., T, 3) metres -> (..., T, 262): "root" puts the offset on dims 0..2 only; "rigid"
+/// adds it to all 22 joint positions and adds offset[t+1] - offset[t] to the 22 velocities of
+/// frame t (t < T-1; velocity_t = p[t+1] - p[t]). Differentiable; every other dim is 0.
+torch::Tensor offset_delta(const torch::Tensor& offset, bool rigid);
+
+class PaceController : public lf::diffusion::StepHook {
+ public:
+  /// timestep_map: the sampling schedule's respaced k -> original t; diffusion_steps: training T;
+  /// seed: the hook's own generator for the noised target. Targets must match x_t's (B, T).
+  PaceController(PaceControllerConfig cfg, PaceTargets targets, lf::motion::Normalizer normalizer,
+                 const std::vector<int64_t>& timestep_map, int64_t diffusion_steps, uint64_t seed = 0);
+
+  void before_model(lf::diffusion::StepState& s) override;
+  void after_model(lf::diffusion::StepState& s) override;
+
+  const std::vector<StepStats>& stats() const { return stats_; }
+  void clear_stats() { stats_.clear(); }
+  const std::vector<bool>& window() const { return in_window_; }  ///< by respaced k
+
+ private:
+  bool in_window(int64_t k) const;
+  StepStats& stats_for(const lf::diffusion::StepState& s);
+  /// Mean squared root error (m²) and mean root distance (m) over constrained entries / frames.
+  std::pair<double, double> errors(const torch::Tensor& x0) const;
+
+  PaceControllerConfig cfg_;
+  PaceTargets targets_;
+  lf::motion::Normalizer norm_;
+  std::vector<bool> in_window_;
+  std::vector<int64_t> leaders_;
+  bool rigid_ = true;
+  torch::Generator gen_;
+  torch::Tensor last_x0_;  ///< (B, T, 524) normalised x0 of the previous step (rigid noised reference)
+  std::vector<StepStats> stats_;
+};
+
+}  // namespace lf::guidance

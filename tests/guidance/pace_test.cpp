@@ -1,0 +1,293 @@
+// Tests of the Pace Controller, the Kinematic Synchronization Adapter and the GuidanceChain
+// (lf/guidance/pace_controller.h, adapter.h, chain.h): feature-space edits, windows, configs, and
+// end-to-end DDIM-50 sampling with the golden tiny InterGen (trajectory error with / without the
+// controller on three shapes; bit-identity with every term disabled); the adapter on an
+// overlapping real-mocap pair.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lf/core/config.h"
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/diffusion/config.h"
+#include "lf/diffusion/sampler.h"
+#include "lf/eval/control_metrics.h"
+#include "lf/guidance/capsule.h"
+#include "lf/guidance/chain.h"
+#include "lf/guidance/shapes.h"
+#include "lf/io/checkpoint.h"
+#include "lf/io/npy.h"
+#include "lf/model/intergen.h"
+#include "lf/motion/features.h"
+#include "lf/motion/normalizer.h"
+#include "tests/support/testing.h"
+
+namespace lf::guidance {
+namespace {
+
+using lf::motion::kFeatDim;
+constexpr int64_t kFrames = 60;
+constexpr double kCfgWeight = 3.5;
+constexpr uint64_t kSeed = 7;
+
+lf::motion::Normalizer golden_normalizer() {
+  return lf::motion::Normalizer::from_files(lf::test::shared_path("golden/intergen-tiny/global_mean.npy"),
+                                            lf::test::shared_path("golden/intergen-tiny/global_std.npy"));
+}
+
+// ---------------------------------------------------------------- unit: edits, windows, configs
+
+TEST(OffsetDelta, RigidMovesAllJointsAndKeepsVelocitiesConsistent) {
+  auto gen = lf::make_generator(1);
+  auto feat = lf::randn({5, kFeatDim}, gen);                                        // (T, 262)
+  // Make the velocities consistent with the positions first: v[t] = p[t+1] - p[t].
+  auto pos = lf::motion::positions(feat).clone();                                   // (T, 22, 3)
+  auto vel = torch::cat({pos.narrow(0, 1, 4) - pos.narrow(0, 0, 4), torch::zeros({1, 22, 3})}, 0);
+  lf::motion::velocities(feat).copy_(vel);
+  auto off = lf::randn({5, 3}, gen);
+  auto moved = feat + offset_delta(off, /*rigid=*/true);
+  auto p2 = lf::motion::positions(moved), v2 = lf::motion::velocities(moved);
+  EXPECT_TRUE(lf::test::AllClose(p2 - pos, off.unsqueeze(1).expand({5, 22, 3}), 1e-5));
+  EXPECT_TRUE(lf::test::AllClose(v2.narrow(0, 0, 4), p2.narrow(0, 1, 4) - p2.narrow(0, 0, 4), 1e-5));
+  EXPECT_TRUE(torch::equal(moved.narrow(-1, 132, 130), feat.narrow(-1, 132, 130)));
+  auto root_only = offset_delta(off, /*rigid=*/false);
+  EXPECT_TRUE(torch::equal(root_only.narrow(-1, 0, 3), off));
+  EXPECT_EQ(root_only.narrow(-1, 3, kFeatDim - 3).abs().sum().item<double>(), 0.0);
+}
+
+TEST(Window, FractionOfDdim50IsTheMidStage) {
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  auto in = window_steps({0.7, 0.3}, "fraction", sched.timestep_map, dc.diffusion_steps);
+  ASSERT_EQ(in.size(), 50u);
+  for (int64_t k = 0; k < 50; ++k) EXPECT_EQ(in[k], k >= 15 && k <= 35) << "k=" << k;
+  auto steps = window_steps({40, 30}, "step", sched.timestep_map, dc.diffusion_steps);
+  for (int64_t k = 0; k < 50; ++k) EXPECT_EQ(steps[k], k >= 30 && k <= 40) << "k=" << k;
+  EXPECT_THROW(window_steps({0.3, 0.7}, "fraction", sched.timestep_map, 1000), lf::Error);
+  EXPECT_THROW(window_steps({1.5, 0.3}, "fraction", sched.timestep_map, 1000), lf::Error);
+  Adapter a(AdapterConfig{}, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
+  EXPECT_EQ(a.active_steps(), (std::vector<int64_t>{35, 25, 15}));
+}
+
+TEST(GuidanceConfigTest, ValidationAndKeys) {
+  GuidanceConfig g;
+  auto keys = lf::list_keys(g);
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "pace.opt_iters"), keys.end());
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "adapter.capsules.head_radius"), keys.end());
+  g.pace.window = {0.2, 0.5};
+  EXPECT_THROW(lf::validate_all(g), lf::Error);
+  g.pace.window = {0.7, 0.3};
+  g.pace.leader = "both";
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  std::vector<Trajectory> two{line(1.0, kFrames), line(1.0, kFrames)};
+  // The adapter needs one follower.
+  EXPECT_THROW(GuidanceChain(g, two, 1, golden_normalizer(), sched.timestep_map, 1000), lf::Error);
+  g.adapter.enabled = false;
+  EXPECT_NO_THROW(GuidanceChain(g, two, 1, golden_normalizer(), sched.timestep_map, 1000));
+  EXPECT_THROW(GuidanceChain(g, {two[0]}, 1, golden_normalizer(), sched.timestep_map, 1000), lf::Error);
+}
+
+// ---------------------------------------------------------------- golden tiny model, DDIM-50
+
+class PaceGolden : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = std::make_unique<model::InterGen>(model::ModelConfig::golden_tiny());
+    lf::io::load_state_dict(**model_, lf::io::load_tensor_archive(LF_GOLDEN_TINY_ARCHIVE), true);
+    (*model_)->eval();
+  }
+  static void TearDownTestSuite() { model_.reset(); }
+
+  PaceGolden() : norm_(golden_normalizer()), sched_(diffusion::sampling_schedule(dcfg_)) {
+    auto gen = lf::make_generator(kSeed);
+    const int64_t w = (*model_)->config().clip_width;
+    auto cond = lf::randn({1, w}, gen);                                             // (1, W)
+    auto c2 = torch::cat({cond, torch::zeros_like(cond)}, 0);                       // (2, W)
+    auto* net = model_.get();
+    fn_ = [net, c2](const torch::Tensor& x, const torch::Tensor& t) {
+      auto out = (*net)->denoise(torch::cat({x, x}, 0), torch::cat({t, t}, 0), c2);  // (2, T, 524)
+      return diffusion::cfg_combine(out, kCfgWeight);                                // (1, T, 524)
+    };
+    x_T_ = lf::randn({1, kFrames, 2 * kFeatDim}, gen);                              // (1, T, 524)
+  }
+
+  torch::Tensor run(std::vector<diffusion::StepHook*> hooks) {
+    auto opt = diffusion::sample_options(dcfg_);
+    opt.hooks = std::move(hooks);
+    return diffusion::sample(sched_, fn_, x_T_, opt, nullptr).x0;                    // (1, T, 524)
+  }
+  double avg_err(const torch::Tensor& x0, const Trajectory& tr, int64_t person = 0) {
+    auto den = norm_.denormalize(x0[0].narrow(-1, person * kFeatDim, kFeatDim));   // (T, 262)
+    auto root = den.narrow(-1, 0, 3);
+    return lf::eval::trajectory_errors(root, tr.points, tr.mask).avg_err_m;
+  }
+
+  static std::unique_ptr<model::InterGen> model_;
+  diffusion::DiffusionConfig dcfg_;
+  lf::motion::Normalizer norm_;
+  diffusion::Schedule sched_;
+  diffusion::DenoiseFn fn_;
+  torch::Tensor x_T_;
+};
+std::unique_ptr<model::InterGen> PaceGolden::model_;
+
+TEST_F(PaceGolden, EveryTermDisabledIsBitIdenticalToUnguided) {
+  GuidanceConfig g;
+  g.pace.enabled = false;
+  g.adapter.enabled = false;
+  GuidanceChain chain(g, {circle(1.0, kFrames)}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
+  EXPECT_TRUE(chain.empty());
+  auto plain = run({});
+  auto hooked = run({&chain});
+  EXPECT_TRUE(torch::equal(plain, hooked));
+  EXPECT_TRUE(chain.stats().empty());
+}
+
+struct Shape {
+  const char* name;
+  Trajectory traj;
+};
+
+std::vector<Shape> shapes() {
+  return {{"circle", circle(1.0, kFrames)}, {"zigzag", zigzag(2.0, 0.5, 4, kFrames)}, {"line", line(2.0, kFrames)}};
+}
+
+TEST_F(PaceGolden, ControllerCutsTheLeaderTrajectoryError) {
+  auto plain = run({});
+  for (const auto& sh : shapes()) {
+    for (const std::string mode : {"rigid", "root"}) {
+      GuidanceConfig g;
+      g.adapter.enabled = false;
+      g.pace.mode = mode;
+      GuidanceChain chain(g, {sh.traj}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps, kSeed);
+      auto guided = run({&chain});
+      const double off = avg_err(plain, sh.traj), on = avg_err(guided, sh.traj);
+      std::printf("[pace] %-6s %-5s avg_err off %.4f m  on %.6f m  ratio %.1f\n", sh.name, mode.c_str(), off, on,
+                  off / on);
+      EXPECT_LE(on, 0.05) << sh.name << " " << mode;
+      EXPECT_GE(off / on, 10.0) << sh.name << " " << mode;
+      auto st = chain.stats();
+      ASSERT_EQ(st.size(), 50u);  // opt_steps "all": one record per step
+      int64_t replaced = 0;
+      for (const auto& s : st) replaced += s.replaced;
+      EXPECT_EQ(replaced, 21);    // k = 15..35
+      EXPECT_LE(st.back().traj_err_after_m, st.back().traj_err_before_m);
+    }
+  }
+}
+
+TEST_F(PaceGolden, CleanTargetAndSgdAlsoWork) {
+  auto tr = circle(1.0, kFrames);
+  auto plain = run({});
+  GuidanceConfig g;
+  g.adapter.enabled = false;
+  g.pace.noised_target = false;
+  g.pace.optimizer = "sgd";
+  g.pace.opt_lr = 0.25;
+  GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
+  auto guided = run({&chain});
+  const double off = avg_err(plain, tr), on = avg_err(guided, tr);
+  std::printf("[pace] circle clean+sgd avg_err off %.4f on %.6f\n", off, on);
+  EXPECT_LE(on, 0.05);
+  EXPECT_GE(off / on, 10.0);
+}
+
+TEST_F(PaceGolden, WindowOnlyAndAdamVariantsAreMeasured) {
+  // The paper's literal schedule (replacement and optimisation only for 0.7T >= t >= 0.3T) leaves
+  // the late steps free; with the random-weight tiny model the root drifts off again. Measured, and
+  // required only to beat unguided sampling.
+  auto tr = circle(1.0, kFrames);
+  const double off = avg_err(run({}), tr);
+  for (const std::string variant : {"window", "adam"}) {
+    GuidanceConfig g;
+    g.adapter.enabled = false;
+    if (variant == "window") g.pace.opt_steps = "window";
+    if (variant == "adam") {
+      g.pace.optimizer = "adam";
+      g.pace.opt_lr = 0.05;
+    }
+    GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps, kSeed);
+    const double on = avg_err(run({&chain}), tr);
+    std::printf("[pace] circle rigid %-6s avg_err off %.4f m  on %.4f m\n", variant.c_str(), off, on);
+    EXPECT_LT(on, off) << variant;
+  }
+}
+
+TEST_F(PaceGolden, LeaderTwoIsGuidedAndPersonOneIsNot) {
+  auto tr = line(2.0, kFrames, 1.0);
+  GuidanceConfig g;
+  g.adapter.enabled = false;
+  g.pace.leader = "2";
+  GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
+  auto guided = run({&chain});
+  auto plain = run({});
+  EXPECT_LE(avg_err(guided, tr, 1), 0.05);
+  EXPECT_GT(avg_err(plain, tr, 1), 10 * avg_err(guided, tr, 1));
+  EXPECT_GT(avg_err(guided, tr, 0), 0.2);  // person 1 was not pulled onto the path
+}
+
+TEST_F(PaceGolden, FullChainRunsAndKeepsTheTrajectory) {
+  auto tr = circle(1.0, kFrames);
+  GuidanceConfig g;
+  GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
+  auto guided = run({&chain});
+  EXPECT_LE(avg_err(guided, tr), 0.05);
+  int64_t adapter_records = 0;
+  for (const auto& s : chain.stats()) adapter_records += s.term == "adapter";
+  EXPECT_EQ(adapter_records, 3);
+}
+
+// ---------------------------------------------------------------- adapter on an overlapping pair
+
+TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto follow = lead + offset_delta(off, true);                                       // leader shifted 0.1 m in x
+  auto x0 = norm.normalize(lf::motion::join_pair(lead, follow)).unsqueeze(0);          // (1, T, 524)
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  AdapterConfig cfg;
+  Adapter a(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  AdapterResult r;
+  auto out = a.adapt(x0, &r);
+  std::printf("[adapter] collision frames before %lld after %lld, S %.4f -> %.4f\n",
+              static_cast<long long>(r.collision_frames_before), static_cast<long long>(r.collision_frames_after),
+              r.loss_before, r.loss_after);
+  EXPECT_EQ(r.collision_frames_before, kFrames);
+  EXPECT_LE(r.collision_frames_after * 2, r.collision_frames_before);
+  EXPECT_LE(r.loss_after, r.loss_before);
+  // Leader channels bit for bit.
+  EXPECT_TRUE(torch::equal(out.narrow(-1, 0, kFeatDim), x0.narrow(-1, 0, kFeatDim)));
+  // Follower moved rigidly and horizontally: same displacement for every joint, y unchanged.
+  auto jb0 = lf::motion::positions(norm.denormalize(x0[0].narrow(-1, kFeatDim, kFeatDim)));
+  auto jb1 = lf::motion::positions(norm.denormalize(out[0].narrow(-1, kFeatDim, kFeatDim)));
+  auto d = jb1 - jb0;                                                                  // (T, 22, 3)
+  EXPECT_TRUE(lf::test::AllClose(d, d.narrow(1, 0, 1).expand_as(d), 1e-4));
+  EXPECT_LT(d.select(-1, 1).abs().max().item<double>(), 1e-4);
+  // Recount with the capsule test directly.
+  auto ja = lf::motion::positions(lead);
+  EXPECT_EQ(penetration(ja, jb1, cfg.capsules).colliding.sum().item<int64_t>(), r.collision_frames_after);
+  // Through the hook: only at its active steps.
+  diffusion::StepState s;
+  s.k = 20;  // not an active step
+  s.x0 = x0.clone();
+  a.after_model(s);
+  EXPECT_TRUE(torch::equal(s.x0, x0));
+  s.k = 25;
+  a.after_model(s);
+  EXPECT_TRUE(torch::equal(s.x0, out));
+  ASSERT_EQ(a.stats().size(), 1u);
+  EXPECT_EQ(a.stats()[0].collision_frames_before, kFrames);
+}
+
+}  // namespace
+}  // namespace lf::guidance
