@@ -7,12 +7,13 @@
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/motion/features.h"
+#include "lf/motion/skeleton.h"
 
 namespace lf::guidance {
 namespace {
 
 using lf::motion::kFeatDim;
-constexpr int64_t kJoints = 22;
+constexpr int64_t kJoints = lf::motion::kNumJoints;
 constexpr int64_t kCoords = 3;
 constexpr int64_t kPersons = 2;
 

@@ -26,25 +26,8 @@ torch::Tensor golden(const std::string& name) {
   return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
 }
 
-/// The golden sizes (../shared/golden/intergen-tiny/config.yaml `model:`), hard-coded for now.
-ModelConfig golden_config() {
-  ModelConfig c;
-  c.num_layers = 2;
-  c.num_heads = 4;
-  c.latent_dim = 64;
-  c.ff_size = 128;
-  c.input_dim = 262;
-  c.dropout = 0.1;
-  c.clip_width = 64;
-  c.clip_layers = 2;
-  c.clip_heads = 4;
-  c.clip_vocab_size = 49408;
-  c.clip_context_length = 77;
-  c.text_enc_layers = 2;
-  c.text_enc_heads = 4;
-  c.text_enc_ff_size = 128;
-  return c;
-}
+/// The golden sizes (../shared/golden/intergen-tiny/config.yaml `model:`).
+ModelConfig golden_config() { return ModelConfig::golden_tiny(); }
 
 class GoldenTiny : public ::testing::Test {
  protected:
