@@ -6,7 +6,7 @@ nn.MultiheadAttention(batch_first, add_zero_attn=True), AdaLN (LayerNorm without
 exact-GELU FFN, 8 cooperative blocks of width 1024 shared by both persons — with random weights,
 and times one call at the classifier-free-guidance batch (2 x batch) under torch.no_grad().
 
-    python3 scripts/bench_reference.py [--threads 2] [--frames 210] [--iters 3] [--layers 8] [--latent 1024]
+    python3 scripts/bench_reference.py [--device cpu|cuda] [--threads 2] [--frames 210] [--iters 3] [--layers 8] [--latent 1024]
 
 Prints one JSON line: {"torch": ..., "threads": ..., "denoiser_call_s": median}.
 """
@@ -84,21 +84,26 @@ def main():
     ap.add_argument("--latent", type=int, default=1024)
     ap.add_argument("--heads", type=int, default=8)
     ap.add_argument("--ff", type=int, default=2048)
+    ap.add_argument("--device", default="cpu", help="cpu or cuda")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
-    net = Denoiser(a.layers, a.latent, a.heads, a.ff).eval()
+    dev = torch.device(a.device)
+    sync = torch.cuda.synchronize if dev.type == "cuda" else (lambda: None)
+    net = Denoiser(a.layers, a.latent, a.heads, a.ff).eval().to(dev)
     B = 2 * a.batch
     x, t, c = torch.randn(B, a.frames, 524), torch.full((B,), 500), torch.randn(B, 768)
+    x, t, c = x.to(dev), t.to(dev), c.to(dev)
     times = []
     with torch.no_grad():
         for i in range(a.iters + 1):
             t0 = time.perf_counter()
             net(x, t, c)
+            sync()
             if i:  # first call is warm-up
                 times.append(time.perf_counter() - t0)
     times.sort()
-    print(json.dumps({"torch": torch.__version__, "threads": a.threads, "frames": a.frames, "cfg_batch": B,
+    print(json.dumps({"torch": torch.__version__, "device": str(dev), "threads": a.threads, "frames": a.frames, "cfg_batch": B,
                       "denoiser_call_s": times[len(times) // 2]}))
 
 

@@ -21,12 +21,17 @@ grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
 "$LF_PYTHON" scripts/convert_intergen.py "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" "$B/tiny.pt" > /dev/null
 for dev in cpu cuda; do
   "$B/apps/lf/lf" generate --config configs/generate/tiny.yaml --checkpoint "$B/tiny.pt" --quiet \
+    --trajectory configs/trajectories/circle_r1.csv \
     --set assets.vocab="$LF_SHARED_DIR/data/clip/bpe_simple_vocab_16e6.txt.gz" \
     --set assets.mean="$LF_SHARED_DIR/data/stats/interhuman_262/global_mean.npy" \
     --set assets.std="$LF_SHARED_DIR/data/stats/interhuman_262/global_std.npy" --set device=$dev --out "$B/gen_$dev"
 done
-"$LF_PYTHON" -c "import numpy as n,sys;a,b=[n.load(sys.argv[i]+'/motion.npy') for i in (1,2)];print('== cpu vs cuda generate (tiny, 50 steps): max abs diff',abs(a-b).max(),'max |x|',abs(a).max())" "$B/gen_cpu" "$B/gen_cuda"
+"$LF_PYTHON" -c "import numpy as n,sys;a,b=[n.load(sys.argv[i]+'/motion.npy') for i in (1,2)];print('== cpu vs cuda guided generate (tiny, 50 steps): max abs diff',abs(a-b).max(),'max |x|',abs(a).max())" "$B/gen_cpu" "$B/gen_cuda"
+grep -o '"avg_err_m": [^,]*' "$B/gen_cpu/report.json" "$B/gen_cuda/report.json" | head -2
 echo "== bench (full-size InterGen, random weights)"
-"$B/apps/bench/lf_bench" --device cuda --iters 10 --sample-steps 50
+STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
+"$B/apps/bench/lf_bench" --device cuda --iters 10 --sample-steps 50 --guidance 1 --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy"
 "$B/apps/bench/lf_bench" --device cuda --iters 5 --batch 8
-"$LF_PYTHON" scripts/bench_reference.py --threads 1 --iters 1 --frames 8 --layers 1 > /dev/null && echo "== bench_reference.py runs"
+echo "== PyTorch baseline on the same GPU (scripts/bench_reference.py)"
+"$LF_PYTHON" scripts/bench_reference.py --device cuda --iters 10
+"$LF_PYTHON" scripts/bench_reference.py --device cuda --iters 5 --batch 8

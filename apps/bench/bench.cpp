@@ -1,9 +1,13 @@
 // apps/bench/bench.cpp — speed of the InterGen pieces at a given size, on CPU or CUDA:
 //   lf_bench [--model configs/model/intergen.yaml] [--frames 210] [--batch 1] [--iters 3]
 //            [--threads 2] [--device cpu|cuda] [--sample-steps 0] [--warmup 1]
+//            [--guidance 0|1] [--mean global_mean.npy] [--std global_std.npy]
 // One denoiser call is timed at batch 2*B (the doubled classifier-free-guidance batch), the text
-// encoder at batch B, and optionally a whole DDIM sample of --sample-steps steps. Weights are
-// random (speed does not depend on them). Prints one JSON object (docs/benchmarks.md).
+// encoder at batch B, and optionally a whole DDIM sample of --sample-steps steps. With
+// --guidance 1 the same sample (same noise) is run again with the default Leader–Follower
+// guidance (Pace Controller + adapter, leader 1 on a 1 m circle) and the time inside each term is
+// measured. Weights are random (speed does not depend on them). Prints one JSON object
+// (docs/benchmarks.md).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -18,6 +22,8 @@
 #include "lf/core/timer.h"
 #include "lf/diffusion/config.h"
 #include "lf/experiment/pipeline.h"
+#include "lf/guidance/chain.h"
+#include "lf/guidance/shapes.h"
 #include "lf/io/json.h"
 #include "lf/io/yaml_config.h"
 
@@ -25,8 +31,10 @@ namespace {
 
 struct Flags {
   std::string model = "configs/model/intergen.yaml";
-  int64_t frames = 210, batch = 1, iters = 3, threads = 0, sample_steps = 0, warmup = 1;
+  int64_t frames = 210, batch = 1, iters = 3, threads = 0, sample_steps = 0, warmup = 1, guidance = 0;
   std::string device = "cpu";
+  std::string mean = "../shared/data/stats/interhuman_262/global_mean.npy";
+  std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
 };
 
 int64_t to_int(const std::string& flag, const std::string& v) {
@@ -51,7 +59,11 @@ Flags parse(int argc, char** argv) {
     else if (k == "threads") f.threads = to_int(k, v);
     else if (k == "sample-steps") f.sample_steps = to_int(k, v);
     else if (k == "warmup") f.warmup = to_int(k, v);
-    else throw lf::Error("lf_bench: unknown flag --" + k + " (known: model frames batch iters threads device sample-steps warmup)");
+    else if (k == "guidance") f.guidance = to_int(k, v);
+    else if (k == "mean") f.mean = v;
+    else if (k == "std") f.std = v;
+    else throw lf::Error("lf_bench: unknown flag --" + k +
+                         " (known: model frames batch iters threads device sample-steps warmup guidance mean std)");
   }
   return f;
 }
@@ -59,6 +71,24 @@ Flags parse(int argc, char** argv) {
 void sync(torch::Device d) {
   if (d.is_cuda()) torch::cuda::synchronize();
 }
+
+/// Forwards to a guidance term and adds up the wall time spent in it (synchronised on CUDA).
+struct TimedHook : lf::diffusion::StepHook {
+  lf::diffusion::StepHook* inner;
+  torch::Device dev;
+  double seconds = 0;
+  TimedHook(lf::diffusion::StepHook* h, torch::Device d) : inner(h), dev(d) {}
+  void before_model(lf::diffusion::StepState& s) override { timed([&] { inner->before_model(s); }); }
+  void after_model(lf::diffusion::StepState& s) override { timed([&] { inner->after_model(s); }); }
+  template <class F>
+  void timed(F&& f) {
+    sync(dev);
+    lf::Timer t;
+    f();
+    sync(dev);
+    seconds += t.seconds();
+  }
+};
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -75,25 +105,26 @@ int main(int argc, char** argv) {
     lf::model::ModelConfig mc;
     lf::io::load_config(f.model, mc);
     lf::experiment::InterGenPipeline pipe(mc, "", dev);
-    torch::InferenceMode guard;
     auto gen = lf::make_generator(0);
     const int64_t B = f.batch, F = 2 * mc.input_dim;
-    auto x = lf::randn({2 * B, f.frames, F}, gen, dev);
-    auto t = torch::full({2 * B}, 500, torch::TensorOptions().dtype(torch::kInt64).device(dev));
-    auto cond = lf::randn({2 * B, mc.clip_width}, gen, dev);
-    auto tokens = torch::randint(1, 49000, {B, mc.clip_context_length}, gen, torch::kInt64).to(dev);
-    tokens.select(1, 10).fill_(49407);
-
     std::vector<double> den, txt;
-    for (int64_t i = 0; i < f.warmup + f.iters; ++i) {
-      lf::Timer tm;
-      auto out = pipe.net()->denoise(x, t, cond);
-      sync(dev);
-      if (i >= f.warmup) den.push_back(tm.seconds());
-      tm.reset();
-      auto c = pipe.encode_tokens(tokens);
-      sync(dev);
-      if (i >= f.warmup) txt.push_back(tm.seconds());
+    {
+      torch::InferenceMode guard;
+      auto x = lf::randn({2 * B, f.frames, F}, gen, dev);
+      auto t = torch::full({2 * B}, 500, torch::TensorOptions().dtype(torch::kInt64).device(dev));
+      auto cond = lf::randn({2 * B, mc.clip_width}, gen, dev);
+      auto tokens = torch::randint(1, 49000, {B, mc.clip_context_length}, gen, torch::kInt64).to(dev);
+      tokens.select(1, 10).fill_(49407);
+      for (int64_t i = 0; i < f.warmup + f.iters; ++i) {
+        lf::Timer tm;
+        auto out = pipe.net()->denoise(x, t, cond);
+        sync(dev);
+        if (i >= f.warmup) den.push_back(tm.seconds());
+        tm.reset();
+        auto c = pipe.encode_tokens(tokens);
+        sync(dev);
+        if (i >= f.warmup) txt.push_back(tm.seconds());
+      }
     }
     lf::io::Json j = lf::io::Json::object();
     j.set("version", lf::version_string());
@@ -105,6 +136,8 @@ int main(int argc, char** argv) {
     j.set("denoiser_call_s", median(den));
     j.set("text_encoder_s", median(txt));
     if (f.sample_steps > 0) {
+      // Sampling runs under the sampler's own NoGradGuard (guidance terms need autograd, which
+      // inference-mode tensors do not allow), the same for the unguided and the guided run.
       lf::diffusion::DiffusionConfig dc;
       dc.strategy = "ddim" + std::to_string(f.sample_steps);
       auto c = lf::randn({B, mc.clip_width}, gen, dev);
@@ -112,8 +145,31 @@ int main(int argc, char** argv) {
       lf::Timer tm;
       auto res = pipe.sample(c, xT, dc, {}, &gen);
       sync(dev);
+      const double plain = tm.seconds();
       j.set("sample_steps", f.sample_steps);
-      j.set("sample_s", tm.seconds());
+      j.set("sample_s", plain);
+      if (f.guidance) {
+        auto norm = lf::motion::Normalizer::from_files(f.mean, f.std);
+        lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
+        std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), lf::guidance::circle(1.0, f.frames));
+        auto sched = lf::diffusion::sampling_schedule(dc);
+        lf::guidance::GuidanceChain chain(gc, trajs, B, norm, sched.timestep_map, dc.diffusion_steps, 1);
+        TimedHook pace(chain.pace(), dev), adapter(chain.adapter(), dev);
+        lf::diffusion::SampleOptions opt;
+        opt.hooks = {&pace, &adapter};
+        tm.reset();
+        auto g = pipe.sample(c, xT, dc, opt, &gen);
+        sync(dev);
+        const double guided = tm.seconds();
+        int64_t coll = 0;
+        for (const auto& st : chain.stats()) coll += st.collision_frames_before;
+        j.set("guided_sample_s", guided);
+        j.set("pace_s", pace.seconds);
+        j.set("adapter_s", adapter.seconds);
+        j.set("adapter_collision_frames", coll);
+        j.set("guidance_overhead", (guided - plain) / plain);
+        j.set("guidance_hooks_share", (pace.seconds + adapter.seconds) / plain);
+      }
     }
     std::printf("%s\n", j.dump(-1).c_str());
     return 0;

@@ -1,4 +1,4 @@
-// lf generate — text-only generation (trajectory guidance plugs in next).
+// lf generate — text (+ leader trajectory) -> two-person motion run folder.
 #include <cstdio>
 #include <memory>
 
@@ -16,13 +16,16 @@ int cmd_generate(int argc, char** argv) {
   flags.insert(flags.begin(), {{"text", "prompt (= --set text=...)"},
                                {"checkpoint", "converted weights (= --set assets.checkpoint=...)"},
                                {"seed", "noise seed (= --set seed=N)"},
+                               {"trajectory", "leader root path FILE (.csv/.json/.npy); FILE1,FILE2 for --leader both"},
+                               {"leader", "1, 2 or both (= --set guidance.pace.leader=...)"},
                                {"out", "output folder (default out/generate)"}});
   Args a = parse(argc, argv, 2, "generate", flags);
   experiment::GenerateConfig cfg;
   if (a.help) {
-    std::printf("%s", help_text("generate", "--config FILE [--set k=v] [--text T] [--checkpoint F] [--seed N] [--out DIR]",
-                                "Generates two-person motion for a prompt and writes motion.npy (T, 2, 262), "
-                                "joints.npy (2, T, 22, 3), report.json and the resolved config.yaml.",
+    std::printf("%s", help_text("generate", "--config FILE [--set k=v] [--text T] [--trajectory F [--leader 1|2|both]] [--checkpoint F] [--seed N] [--out DIR]",
+                                "Generates two-person motion for a prompt (and, with --trajectory, with the leader following "
+                                "the path under Leader-Follower guidance) and writes motion.npy (T, 2, 262), "
+                                "joints.npy (2, T, 22, 3), report.json (with metrics) and the resolved config.yaml.",
                                 flags, &cfg).c_str());
     return kExitOk;
   }
@@ -31,7 +34,9 @@ int cmd_generate(int argc, char** argv) {
   std::vector<std::string> sets = a.sets;
   if (a.has("checkpoint")) sets.push_back("assets.checkpoint=" + a.get("checkpoint"));
   if (a.has("seed")) sets.push_back("seed=" + a.get("seed"));
+  if (a.has("leader")) sets.push_back("guidance.pace.leader=" + a.get("leader"));
   io::apply_overrides(cfg, sets);
+  if (a.has("trajectory")) cfg.trajectory = split_list(a.get("trajectory"));
   // A prompt is free text: set verbatim, not through YAML scalar parsing (it may contain ': ' or '#').
   if (a.has("text")) cfg.text = a.get("text");
   std::string out = a.get("out", "out/generate");

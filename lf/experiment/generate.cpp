@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <memory>
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
@@ -10,6 +11,8 @@
 #include "lf/core/timer.h"
 #include "lf/experiment/config_json.h"
 #include "lf/experiment/pipeline.h"
+#include "lf/guidance/chain.h"
+#include "lf/guidance/pace_controller.h"
 #include "lf/io/npy.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/features.h"
@@ -29,6 +32,9 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.group("model", model, "network sizes (configs/model/*.yaml)");
   v.group("diffusion", diffusion, "schedule and sampler");
   v.group("assets", assets, "weights, vocabulary and statistics files");
+  v.group("guidance", guidance, "Leader-Follower guidance (used when trajectory is set; docs/guidance.md)");
+  v.field("trajectory", trajectory,
+          {"leader root-path file(s) .csv/.json/.npy: one for leader 1|2, two (person 1, 2) for both; [] = text only"});
   v.field("text", text, {"the prompt"});
   v.field("length", length, {"frames to generate (30 fps)", Range{1, 5000}});
   v.field("num_samples", num_samples, {"samples per prompt", Range{1, 1024}});
@@ -42,6 +48,12 @@ void GenerateConfig::validate() const {
   LF_CHECK(length <= model.max_len, "length: got {}, expected at most model.max_len = {}", length, model.max_len);
   LF_CHECK(model.input_dim == motion::kFeatDim, "model.input_dim: got {}, expected {} (InterGen's feature layout)",
            model.input_dim, motion::kFeatDim);
+  if (!trajectory.empty()) {
+    for (const auto& f : trajectory) LF_CHECK(!f.empty(), "trajectory: got an empty file name");
+    const size_t want = guidance.pace.leader == "both" ? 2 : 1;
+    LF_CHECK(trajectory.size() == want, "trajectory: got {} file(s) for guidance.pace.leader \"{}\", expected {}",
+             trajectory.size(), guidance.pace.leader, want);
+  }
 }
 
 io::Json versions_json() {
@@ -78,8 +90,28 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   }
 
   diffusion::SampleOptions opt;
+  const auto sched = diffusion::sampling_schedule(cfg.diffusion);
+  std::unique_ptr<guidance::GuidanceChain> chain;
+  if (!cfg.trajectory.empty()) {
+    const auto leaders = guidance::leader_persons(cfg.guidance.pace.leader);
+    std::vector<guidance::Trajectory> per_sample;
+    for (size_t i = 0; i < leaders.size(); ++i)
+      r.targets.push_back({leaders[i], guidance::read_trajectory(cfg.trajectory[i], cfg.length, guidance::kDefaultFps,
+                                                                 leaders[i])});
+    for (int64_t k = 0; k < n; ++k)
+      for (const auto& t : r.targets) per_sample.push_back(t.trajectory);
+    guidance::GuidanceConfig gc = cfg.guidance;
+    if (leaders.size() > 1 && gc.adapter.enabled) {
+      gc.adapter.enabled = false;
+      r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
+    }
+    chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, norm, sched.timestep_map,
+                                                      cfg.diffusion.diffusion_steps,
+                                                      static_cast<uint64_t>(cfg.seed) + 1);
+    opt.hooks.push_back(chain.get());
+  }
   Timer step_timer;
-  int64_t total = diffusion::sampling_schedule(cfg.diffusion).timestep_map.size();
+  int64_t total = static_cast<int64_t>(sched.timestep_map.size());
   opt.on_step = [&](const diffusion::StepState& s) {
     r.steps.push_back({s.iteration, s.t, step_timer.seconds()});
     step_timer.reset();
@@ -93,6 +125,9 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   r.motion_normalised = res.x0.to(torch::kCPU);                                              // (N, T, 524)
   r.motion = norm.denormalize(r.motion_normalised.view({n, cfg.length, 2, motion::kFeatDim}));  // (N, T, 2, 262)
   r.joints = motion::positions(r.motion).permute({0, 2, 1, 3, 4}).contiguous();            // (N, 2, T, 22, 3)
+  if (chain) r.guidance_steps = chain->stats();
+  r.metrics = generation_metrics(r.joints, r.targets, cfg.guidance.adapter.capsules);
+  if (chain) r.metrics.set("guidance", guidance_stats_json(r.guidance_steps));
   return r;
 }
 
@@ -135,6 +170,11 @@ void write_generation(const std::string& out_dir, GenerateConfig& cfg, const Gen
     timings.set("sample_s", r.seconds_sample);
     timings.set("steps", static_cast<int64_t>(r.steps.size()));
     report.set("timings", timings);
+    for (const auto& t : r.targets)
+      guidance::write_trajectory_csv((stage / fmt::format("trajectory_{}.csv", t.person + 1)).string(), t.trajectory);
+    report.set("guided", !r.targets.empty());
+    if (!r.notes.empty()) report.set("notes", io::Json::array_of(r.notes));
+    if (!r.metrics.is_null()) report.set("metrics", r.metrics);
     report.set("versions", versions_json());
     report.set("config", config_to_json(cfg));
     for (const auto& kv : extra_report.is_object() ? extra_report.as_object() : io::Json::Object{})

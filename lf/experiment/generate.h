@@ -1,10 +1,12 @@
-// lf/experiment/generate.h — `lf generate`: text (and, next, trajectory) -> two-person motion.
-// GenerateConfig composes the model and diffusion configs with the run's inputs; generate()
-// returns the result; write_generation() writes the run folder atomically:
-//   motion.npy  (T, 2, 262) float32 denormalised (sample k in sample_k/ when num_samples > 1)
-//   joints.npy  (2, T, 22, 3) float32 metres, Y up (the 66 position channels per person)
-//   report.json config, seed, timings, versions, per-step info
-//   config.yaml the resolved config (reading it back reproduces the run)
+// lf/experiment/generate.h — `lf generate`: text + optional leader trajectory -> two-person motion.
+// GenerateConfig composes the model, diffusion and guidance configs with the run's inputs;
+// generate() returns the result (with the Leader–Follower guidance chain hooked into the sampler
+// when a trajectory is given); write_generation() writes the run folder atomically:
+//   motion.npy     (T, 2, 262) float32 denormalised (sample k in sample_k/ when num_samples > 1)
+//   joints.npy     (2, T, 22, 3) float32 metres, Y up (the 66 position channels per person)
+//   trajectory_<p>.csv  the resampled target of leader person p (when guided)
+//   report.json    config, seed, timings, versions, metrics (lf/experiment/metrics.h)
+//   config.yaml    the resolved config (reading it back reproduces the run)
 #pragma once
 
 #include <torch/torch.h>
@@ -15,6 +17,8 @@
 
 #include "lf/core/config.h"
 #include "lf/diffusion/config.h"
+#include "lf/experiment/metrics.h"
+#include "lf/guidance/config.h"
 #include "lf/io/json.h"
 #include "lf/model/config.h"
 
@@ -33,6 +37,10 @@ struct GenerateConfig : Config {
   model::ModelConfig model;
   diffusion::DiffusionConfig diffusion;
   AssetsConfig assets;
+  guidance::GuidanceConfig guidance;  ///< used only when `trajectory` is set
+  /// Leader root-path files (docs/trajectories.md): one for guidance.pace.leader 1 or 2, two
+  /// (person 1's, person 2's) for "both"; empty = text-only generation (no guidance).
+  std::vector<std::string> trajectory;
   std::string text = "Two people are dancing together.";
   int64_t length = 210;       ///< frames at 30 fps
   int64_t num_samples = 1;
@@ -54,6 +62,10 @@ struct GenerateResult {
   torch::Tensor motion;             ///< (N, T, 2, 262) denormalised
   torch::Tensor joints;             ///< (N, 2, T, 22, 3)
   std::vector<StepRecord> steps;
+  std::vector<LeaderTarget> targets;                  ///< resampled leader targets (empty: text only)
+  std::vector<guidance::StepStats> guidance_steps;    ///< the guidance terms' per-step records
+  std::vector<std::string> notes;                     ///< things the run decided (e.g. a term skipped)
+  io::Json metrics;                                   ///< generation_metrics + "guidance"
   double seconds_load = 0, seconds_text = 0, seconds_sample = 0;
 };
 

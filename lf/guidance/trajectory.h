@@ -60,9 +60,12 @@ Trajectory from_motion(const torch::Tensor& feat, bool include_height = true);
 
 /// Reads a .csv, .json or .npy trajectory file (format chosen by extension; see
 /// docs/trajectories.md) and builds it with `frames` rows at `fps` (JSON "fps" overrides).
+/// An .npy holding a motion instead of a path — (T, 262) denormalised features, or (T, 2, 262) like
+/// lf generate's motion.npy and dataset samples — gives that motion's root path (from_motion) of
+/// `person` (0 or 1; used only for (T, 2, 262)), resampled to `frames`.
 /// Every malformed file is one lf::Error naming the file, the line / field and what was expected.
 Trajectory read_trajectory(const std::string& path, int64_t frames = kNaturalLength,
-                           double fps = kDefaultFps);
+                           double fps = kDefaultFps, int64_t person = 0);
 
 /// Writes the dense CSV form `frame,x,y,z,mask_x,mask_y,mask_z` (read back exactly by
 /// read_trajectory with kNaturalLength), atomically.

@@ -15,6 +15,7 @@
 #include "lf/io/atomic_file.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
+#include "lf/motion/features.h"
 
 namespace lf::guidance {
 namespace {
@@ -291,19 +292,30 @@ Trajectory read_json_file(const std::string& path, int64_t frames, double fps) {
 
 // ---- NPY --------------------------------------------------------------------------------------
 
-Trajectory read_npy_file(const std::string& path, int64_t frames) {
+Trajectory read_npy_file(const std::string& path, int64_t frames, int64_t person) {
   const torch::Tensor a = lf::io::read_npy(path);
-  LF_CHECK(a.dim() == 2 && (a.size(1) == 2 || a.size(1) == 3) && a.size(0) >= 1,
-           "{}: expected an (N, 2) [x, z] or (N, 3) [x, y, z] array, got shape {}", path,
-           lf::detail::shape_str(a.sizes().vec()));
   LF_CHECK(a.is_floating_point(), "{}: expected float32 or float64 data, got {}", path,
            std::string(c10::toString(a.scalar_type())));
+  const int64_t D = lf::motion::kFeatDim;
+  // A motion (lf generate's motion.npy, or a dataset sample): the root path of one person.
+  if (a.dim() == 2 && a.size(1) == D) {
+    Trajectory t = from_motion(a);
+    return frames == kNaturalLength ? t : resample(t, frames);
+  }
+  if (a.dim() == 3 && a.size(1) == 2 && a.size(2) == D) {
+    LF_CHECK(person == 0 || person == 1, "{}: person: got {}, expected 0 or 1", path, person);
+    Trajectory t = from_motion(a.select(1, person));  // (T, 262)
+    return frames == kNaturalLength ? t : resample(t, frames);
+  }
+  LF_CHECK(a.dim() == 2 && (a.size(1) == 2 || a.size(1) == 3) && a.size(0) >= 1,
+           "{}: expected an (N, 2) [x, z] or (N, 3) [x, y, z] path, or a (T, 262) / (T, 2, 262) motion, got shape {}",
+           path, lf::detail::shape_str(a.sizes().vec()));
   return from_dense(a, frames);
 }
 
 }  // namespace
 
-Trajectory read_trajectory(const std::string& path, int64_t frames, double fps) {
+Trajectory read_trajectory(const std::string& path, int64_t frames, double fps, int64_t person) {
   const size_t dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -313,7 +325,7 @@ Trajectory read_trajectory(const std::string& path, int64_t frames, double fps) 
   try {
     if (ext == "csv") return read_csv(path, frames, fps);
     if (ext == "json") return read_json_file(path, frames, fps);
-    return read_npy_file(path, frames);
+    return read_npy_file(path, frames, person);
   } catch (const lf::Error& e) {
     const std::string what = e.what();
     if (what.find(path) != std::string::npos) throw;

@@ -127,6 +127,82 @@ TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {
   EXPECT_FALSE(torch::equal(motion, lf::io::read_npy(out3 + "/motion.npy")));
 }
 
+/// The tiny-model generate command line (length 60, DDIM-50) plus `extra`, writing to `out`.
+std::string tiny_generate(const std::string& extra, const std::string& out) {
+  return "generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
+         " --set length=60 --seed 3 --quiet " + extra + " --out " + out;
+}
+
+TEST(Cli, GenerateWithATrajectoryGuidesTheLeaderAndReportsMetrics) {
+  lf::test::TempDir tmp;
+  const std::string circle = source_path("configs/trajectories/circle_r1.csv");
+  ASSERT_EQ(run(tiny_generate("", tmp.file("plain"))).code, 0);
+  // Every term off: the sampler's output is bit-identical to text-only, and the metrics measure
+  // how far the unguided leader is from the path.
+  RunResult off = run(tiny_generate("--trajectory " + circle +
+                                    " --set guidance.pace.enabled=false --set guidance.adapter.enabled=false",
+                                    tmp.file("off")));
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_TRUE(torch::equal(lf::io::read_npy(tmp.file("plain/motion.npy")), lf::io::read_npy(tmp.file("off/motion.npy"))));
+  RunResult on = run(tiny_generate("--trajectory " + circle + " --leader 2", tmp.file("on")));
+  ASSERT_EQ(on.code, 0) << on.out;
+  auto rep_off = lf::io::read_json(tmp.file("off/report.json"));
+  auto rep = lf::io::read_json(tmp.file("on/report.json"));
+  EXPECT_TRUE(rep.at("guided").as_bool());
+  const auto& m = rep.at("metrics");
+  const double err_on = m.at("avg_err_m").as_number(), err_off = rep_off.at("metrics").at("avg_err_m").as_number();
+  EXPECT_LE(err_on, 0.05);
+  EXPECT_LE(err_on * 10, err_off) << err_on << " vs " << err_off;
+  EXPECT_EQ(m.at("leaders")[0].at("person").as_int(), 2);
+  for (const char* k : {"traj_err_50cm", "traj_err_20cm", "loc_err_50cm", "loc_err_20cm", "penetration_frames",
+                        "max_penetration_m", "foot_skating_ratio", "bone_length_std_m"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m.at("bone_length_std_m").as_array().size(), 2u);
+  // Per-step records: the controller optimised every step (opt_steps all) and replaced in the window.
+  const auto& g = m.at("guidance");
+  EXPECT_EQ(g.at("pace").at("optimised_steps").as_int(), 50);
+  EXPECT_EQ(g.at("pace").at("replaced_steps").as_int(), 21);
+  EXPECT_EQ(g.at("adapter").at("runs").as_int(), 3);
+  // The resampled target is written next to the motion, 60 rows + header.
+  std::ifstream csv(tmp.file("on/trajectory_2.csv"));
+  int lines = 0;
+  for (std::string l; std::getline(csv, l);) ++lines;
+  EXPECT_EQ(lines, 61);
+  // Both persons lead (two files); the adapter has no follower and says so.
+  RunResult both = run(tiny_generate("--trajectory " + circle + "," + source_path("configs/trajectories/l_path.json") +
+                                     " --leader both", tmp.file("both")));
+  ASSERT_EQ(both.code, 0) << both.out;
+  auto rb = lf::io::read_json(tmp.file("both/report.json"));
+  EXPECT_EQ(rb.at("metrics").at("leaders").as_array().size(), 2u);
+  EXPECT_LE(rb.at("metrics").at("avg_err_m").as_number(), 0.05);
+  EXPECT_NE(rb.at("notes")[0].as_string().find("adapter skipped"), std::string::npos);
+  EXPECT_TRUE(fs::exists(tmp.file("both/trajectory_1.csv")) && fs::exists(tmp.file("both/trajectory_2.csv")));
+}
+
+TEST(Cli, BadTrajectoryInputsAreOneClearError) {
+  lf::test::TempDir tmp;
+  const std::string out = tmp.file("never"), circle = source_path("configs/trajectories/circle_r1.csv");
+  std::ofstream(tmp.file("bad.csv")) << "frame,x,y,z\n0,0,0,nope\n";
+  struct Case {
+    std::string extra, expect;
+  };
+  std::vector<Case> cases = {
+      {"--trajectory " + circle + "," + circle + " --leader 1", "trajectory: got 2 file(s) for guidance.pace.leader \"1\", expected 1"},
+      {"--trajectory " + circle + " --leader both", "expected 2"},
+      {"--trajectory " + circle + " --leader 3", "guidance.pace.leader"},
+      {"--trajectory /no/such/path.csv", "/no/such/path.csv"},
+      {"--trajectory " + tmp.file("bad.csv"), tmp.file("bad.csv")},
+      {"--trajectory " + circle + ",", "empty file name"},
+      {"--trajectory " + circle + " --set guidance.pace.window=[0.2,0.6]", "window"},
+  };
+  for (const auto& c : cases) {
+    RunResult r = run(tiny_generate(c.extra, out));
+    EXPECT_EQ(r.code, 2) << c.extra << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.extra << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.extra;
+  }
+}
+
 TEST(Cli, BadInputsGiveOneClearLineExitTwoAndNoOutput) {
   lf::test::TempDir tmp;
   std::string out = tmp.file("never");

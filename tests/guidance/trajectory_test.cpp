@@ -249,6 +249,20 @@ TEST(TrajectoryFiles, JsonAndNpyRoundTrips) {
   const auto p3 = torch::rand({9, 3}, torch::kFloat64);
   lf::io::write_npy(dir.file("b.npy"), p3);
   EXPECT_TRUE(same(read_trajectory(dir.file("b.npy"), 30), from_dense(p3, 30), 0));
+
+  // A motion.npy (T, 2, 262): the chosen person's root path (dims 0..2), all coordinates constrained.
+  const auto pair = torch::rand({12, 2, 262});
+  lf::io::write_npy(dir.file("motion.npy"), pair);
+  for (int64_t p : {0, 1}) {
+    auto t = read_trajectory(dir.file("motion.npy"), kNaturalLength, kDefaultFps, p);
+    EXPECT_TRUE(torch::equal(t.points, pair.select(1, p).slice(1, 0, 3))) << p;
+    EXPECT_TRUE(t.mask.all().item<bool>());
+    EXPECT_TRUE(same(read_trajectory(dir.file("motion.npy"), 30, kDefaultFps, p), resample(t, 30), 0));
+  }
+  EXPECT_THROW(read_trajectory(dir.file("motion.npy"), 30, kDefaultFps, 2), lf::Error);
+  const auto one = torch::rand({7, 262});
+  lf::io::write_npy(dir.file("one.npy"), one);
+  EXPECT_TRUE(torch::equal(read_trajectory(dir.file("one.npy")).points, one.slice(1, 0, 3)));
 }
 
 TEST(TrajectoryFiles, ShippedExamplesLoadAndStartAtTheOrigin) {
@@ -320,7 +334,7 @@ TEST(TrajectoryFiles, EveryBadFileIsOneClearError) {
     expect_file_error(dir.file(c.name), c.what);
   }
   lf::io::write_npy(dir.file("wide.npy"), torch::zeros({4, 4}));
-  expect_file_error(dir.file("wide.npy"), "expected an (N, 2) [x, z] or (N, 3)");
+  expect_file_error(dir.file("wide.npy"), "expected an (N, 2) [x, z] or (N, 3) [x, y, z] path, or a (T, 262)");
   lf::io::write_npy(dir.file("int.npy"), torch::zeros({4, 2}, torch::kInt32));
   expect_file_error(dir.file("int.npy"), "float32 or float64");
   auto nan = torch::zeros({4, 2});

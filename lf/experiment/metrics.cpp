@@ -1,0 +1,173 @@
+// lf/experiment/metrics.cpp — report.json metrics of a generation.
+#include "lf/experiment/metrics.h"
+
+#include <string>
+
+#include "lf/core/error.h"
+#include "lf/eval/control_metrics.h"
+#include "lf/motion/skeleton.h"
+
+namespace lf::experiment {
+namespace {
+
+constexpr int64_t kPersons = 2;
+
+io::Json errors_json(const eval::TrajectoryErrors& e) {
+  io::Json j = io::Json::object();
+  j.set("avg_err_m", e.avg_err_m);
+  j.set("traj_err_50cm", e.traj_err_50cm);
+  j.set("traj_err_20cm", e.traj_err_20cm);
+  j.set("loc_err_50cm", e.loc_err_50cm);
+  j.set("loc_err_20cm", e.loc_err_20cm);
+  return j;
+}
+
+/// Element-wise mean of JSON values of one structure: numbers averaged, arrays and objects
+/// recursively, anything else (strings, booleans) taken from the first value.
+io::Json mean_json(const std::vector<io::Json>& v) {
+  LF_INTERNAL_ASSERT(!v.empty(), "mean_json of nothing");
+  const io::Json& first = v.front();
+  if (first.is_number()) {
+    double s = 0;
+    for (const auto& x : v) s += x.as_number();
+    return io::Json(s / static_cast<double>(v.size()));
+  }
+  if (first.is_array()) {
+    io::Json out = io::Json::array();
+    for (size_t i = 0; i < first.as_array().size(); ++i) {
+      std::vector<io::Json> col;
+      for (const auto& x : v) col.push_back(x[i]);
+      out.push_back(mean_json(col));
+    }
+    return out;
+  }
+  if (first.is_object()) {
+    io::Json out = io::Json::object();
+    for (const auto& kv : first.as_object()) {
+      std::vector<io::Json> col;
+      for (const auto& x : v) col.push_back(x.at(kv.first));
+      out.set(kv.first, mean_json(col));
+    }
+    return out;
+  }
+  return first;
+}
+
+}  // namespace
+
+io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
+                      const guidance::CapsuleConfig& capsules, double fps) {
+  LF_CHECK(joints.defined() && joints.dim() == 4 && joints.size(0) == kPersons &&
+               joints.size(2) == motion::kNumJoints && joints.size(3) == 3,
+           "pair_metrics: joints: got {}, expected (2, T, 22, 3)",
+           joints.defined() ? detail::shape_str(joints.sizes().vec()) : std::string("undefined"));
+  const auto j = joints.to(torch::kCPU, torch::kFloat32);  // (2, T, 22, 3)
+  const int64_t T = j.size(1);
+  io::Json m = io::Json::object();
+  if (!leaders.empty()) {
+    std::vector<io::Json> per;
+    io::Json list = io::Json::array();
+    for (const auto& l : leaders) {
+      LF_CHECK(l.person == 0 || l.person == 1, "pair_metrics: leader person {} (expected 0 or 1)", l.person);
+      LF_CHECK(l.trajectory.frames() == T, "pair_metrics: target has {} frames, the motion {}", l.trajectory.frames(), T);
+      const auto root = j[l.person].select(1, 0);  // (T, 3)
+      auto e = eval::trajectory_errors(root, l.trajectory.points, l.trajectory.mask);
+      io::Json one = io::Json::object();
+      one.set("person", l.person + 1);
+      one.set("controlled_frames", e.controlled_frames);
+      io::Json ej = errors_json(e);
+      for (const auto& kv : ej.as_object()) one.set(kv.first, kv.second);
+      per.push_back(ej);
+      list.push_back(one);
+    }
+    const io::Json mean = mean_json(per);  // named: as_object() refers into it
+    for (const auto& kv : mean.as_object()) m.set(kv.first, kv.second);
+    m.set("leaders", list);
+  }
+  const auto pen = guidance::summarize(guidance::penetration(j[0], j[1], capsules));
+  m.set("frames", T);
+  m.set("penetration_frames", pen.penetrating_frames);
+  m.set("penetration_ratio", pen.penetrating_ratio);
+  m.set("max_penetration_m", pen.max_depth_m);
+  m.set("mean_penetration_m", pen.mean_depth_m);
+  io::Json skate = io::Json::array(), bones = io::Json::array();
+  for (int64_t p = 0; p < kPersons; ++p) {
+    skate.push_back(T >= 2 ? io::Json(eval::foot_skating_ratio(j[p], fps)) : io::Json());
+    bones.push_back(eval::bone_length_std(j[p]));
+  }
+  m.set("foot_skating_ratio", skate);
+  m.set("bone_length_std_m", bones);
+  return m;
+}
+
+io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
+                            const guidance::CapsuleConfig& capsules, double fps) {
+  LF_CHECK(joints.defined() && joints.dim() == 5 && joints.size(0) >= 1,
+           "generation_metrics: joints: got {}, expected (N, 2, T, 22, 3)",
+           joints.defined() ? detail::shape_str(joints.sizes().vec()) : std::string("undefined"));
+  const int64_t n = joints.size(0);
+  if (n == 1) return pair_metrics(joints[0], leaders, capsules, fps);
+  std::vector<io::Json> per;
+  io::Json arr = io::Json::array();
+  for (int64_t k = 0; k < n; ++k) {
+    per.push_back(pair_metrics(joints[k], leaders, capsules, fps));
+    arr.push_back(per.back());
+  }
+  io::Json m = mean_json(per);
+  m.set("per_sample", arr);
+  return m;
+}
+
+io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
+  io::Json out = io::Json::object(), list = io::Json::array();
+  int64_t replaced = 0, optimised = 0, runs = 0, coll_before = 0, coll_after = 0;
+  double first_err = -1, last_err = -1;
+  bool any_pace = false, any_adapter = false;
+  for (const auto& s : steps) {
+    io::Json r = io::Json::object();
+    r.set("term", s.term);
+    r.set("iteration", s.iteration);
+    r.set("k", s.k);
+    r.set("t", s.t);
+    r.set("optimised", s.optimised);
+    r.set("loss_before", s.loss_before);
+    r.set("loss_after", s.loss_after);
+    if (s.term == "pace") {
+      any_pace = true;
+      r.set("replaced", s.replaced);
+      r.set("traj_err_before_m", s.traj_err_before_m);
+      r.set("traj_err_after_m", s.traj_err_after_m);
+      replaced += s.replaced;
+      optimised += s.optimised;
+      if (first_err < 0) first_err = s.traj_err_before_m;
+      last_err = s.optimised ? s.traj_err_after_m : s.traj_err_before_m;
+    } else {
+      any_adapter = true;
+      r.set("collision_frames_before", s.collision_frames_before);
+      r.set("collision_frames_after", s.collision_frames_after);
+      ++runs;
+      coll_before += s.collision_frames_before;
+      coll_after += s.collision_frames_after;
+    }
+    list.push_back(r);
+  }
+  out.set("steps", list);
+  if (any_pace) {
+    io::Json p = io::Json::object();
+    p.set("replaced_steps", replaced);
+    p.set("optimised_steps", optimised);
+    p.set("traj_err_first_m", first_err);
+    p.set("traj_err_last_m", last_err);
+    out.set("pace", p);
+  }
+  if (any_adapter) {
+    io::Json a = io::Json::object();
+    a.set("runs", runs);
+    a.set("collision_frames_before", coll_before);
+    a.set("collision_frames_after", coll_after);
+    out.set("adapter", a);
+  }
+  return out;
+}
+
+}  // namespace lf::experiment

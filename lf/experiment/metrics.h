@@ -1,0 +1,46 @@
+// lf/experiment/metrics.h — the `metrics` block of a generation's report.json (issue 4 §4): the
+// leaders' root-path errors against their targets (OmniControl definitions, lf::eval), two-person
+// capsule penetration (lf::guidance), foot skating and bone-length consistency per person, and
+// the per-step records of the guidance terms. Pure functions: tensors in, JSON out.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "lf/guidance/capsule.h"
+#include "lf/guidance/config.h"
+#include "lf/guidance/trajectory.h"
+#include "lf/io/json.h"
+
+namespace lf::experiment {
+
+/// One guided person and its target root path (T rows, the generation's length).
+struct LeaderTarget {
+  int64_t person = 0;  ///< 0 = person 1, 1 = person 2
+  guidance::Trajectory trajectory;
+};
+
+/// Metrics of one generated pair. joints (2, T, 22, 3) metres, y up.
+///   leaders given: avg_err_m, traj_err_50cm, traj_err_20cm, loc_err_50cm, loc_err_20cm (mean over
+///   the leaders) and "leaders": [{person (1-based), controlled_frames, the same five}];
+///   always: frames, penetration_frames, penetration_ratio, max_penetration_m, mean_penetration_m,
+///   foot_skating_ratio [p1, p2], bone_length_std_m [p1, p2].
+io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
+                      const guidance::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
+
+/// Metrics of N generated pairs, joints (N, 2, T, 22, 3): pair_metrics of the single sample when
+/// N = 1; otherwise every numeric entry averaged over the samples (lists element-wise, the
+/// per-leader entries per leader) plus "per_sample": [pair_metrics of each].
+io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
+                            const guidance::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
+
+/// The guidance terms' per-step records as a JSON array (term-specific fields only: pace records
+/// carry trajectory errors, adapter records collision counts), plus per-term totals:
+/// {"steps": [...], "pace": {replaced_steps, optimised_steps, traj_err_first_m, traj_err_last_m},
+///  "adapter": {runs, collision_frames_before, collision_frames_after}} (a term's entry only if
+/// it left records).
+io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps);
+
+}  // namespace lf::experiment
