@@ -30,7 +30,7 @@ if(LF_USE_PCH)
   # One precompiled <torch/torch.h> shared by every lf target (REUSE_FROM), so a clean build on
   # two cores parses the LibTorch headers once instead of once per translation unit.
   add_library(lf_pch OBJECT third_party/pch.cpp)
-  target_link_libraries(lf_pch PUBLIC lf_torch fmt::fmt)
+  target_link_libraries(lf_pch PUBLIC lf_torch lf_fmt)
   target_compile_options(lf_pch PRIVATE ${LF_WARNING_FLAGS})
   target_precompile_headers(lf_pch PRIVATE <torch/torch.h> <fmt/format.h> <string> <vector>)
   set_target_properties(lf_pch PROPERTIES POSITION_INDEPENDENT_CODE OFF)
