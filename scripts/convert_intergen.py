@@ -1,13 +1,17 @@
 #!/usr/bin/env python3
-"""Convert an InterGen Lightning checkpoint into lf's tensor archive (TorchScript).
+"""Convert an InterGen or InterCLIP (evaluator) Lightning checkpoint into lf's tensor archive.
 
-    convert_intergen.py IN.ckpt OUT.pt
+    convert_intergen.py IN.ckpt OUT.pt [--kind auto|intergen|interclip]
         Loads IN.ckpt (torch.load, map_location="cpu"), takes its `state_dict`, strips the
         Lightning prefix "model." from every key and writes OUT.pt: a scripted nn.Module with
           tensors: Dict[str, Tensor]   every tensor, in checkpoint order (both `pe` buffers kept,
                                        each cloned so that no two entries share storage)
-          meta:    str                 JSON: source file name, key count, hyper_parameters
-        OUT.pt is read in C++ by lf::io::load_tensor_archive (lf/io/checkpoint.h).
+          meta:    str                 JSON: source file name, key count, model kind, hyper_parameters
+        The model kind is detected from the keys: "InterCLIP" (the evaluator: motion_encoder.*,
+        textTransEncoder.*, latent_scale; e.g. eval_model/interclip.ckpt) or "InterGen" (the
+        generator: decoder.*, clip_transformer.*). --kind other than auto makes a mismatch an error.
+        OUT.pt is read in C++ by lf::io::load_tensor_archive (lf/io/checkpoint.h); load it onto
+        lf::model::InterGen or lf::eval::InterCLIP with lf::io::load_state_dict.
 
     convert_intergen.py --random-from-keys KEYLIST OUT.ckpt [--seed N]
         Builds a random Lightning-like checkpoint for tests from a key list in the
@@ -64,7 +68,22 @@ def _make_archive_class(torch):
     return TensorArchive
 
 
-def convert(in_path: str, out_path: str) -> int:
+KIND_INTERGEN = "InterGen"
+KIND_INTERCLIP = "InterCLIP"
+KIND_CHOICES = {"auto": None, "intergen": KIND_INTERGEN, "interclip": KIND_INTERCLIP}
+
+
+def detect_kind(names) -> str:
+    """InterCLIP if the (prefix-stripped) names are the evaluator's, InterGen if the generator's, else "unknown"."""
+    names = list(names)
+    if "latent_scale" in names and any(n.startswith("motion_encoder.") for n in names):
+        return KIND_INTERCLIP
+    if any(n.startswith("decoder.") for n in names):
+        return KIND_INTERGEN
+    return "unknown"
+
+
+def convert(in_path: str, out_path: str, kind: str = "auto") -> int:
     torch = _import_torch()
     if not os.path.isfile(in_path):
         raise UserError(f"{in_path}: no such checkpoint file")
@@ -91,13 +110,18 @@ def convert(in_path: str, out_path: str) -> int:
         # clone: the two PE buffers share one storage; every archive entry owns its own.
         tensors[name] = value.detach().clone().contiguous()
 
+    detected = detect_kind(tensors.keys())
+    wanted = KIND_CHOICES[kind]
+    if wanted is not None and detected != wanted:
+        raise UserError(f"{in_path}: --kind {kind} expects a {wanted} checkpoint, but its keys look like {detected}")
+
     hyper = ckpt.get("hyper_parameters", {})
     try:
         hyper_json = json.loads(json.dumps(hyper, default=str))
     except (TypeError, ValueError):
         hyper_json = str(hyper)
     meta = json.dumps({"format": "lf-tensor-archive-1", "source": os.path.basename(in_path),
-                       "num_tensors": len(tensors), "hyper_parameters": hyper_json})
+                       "num_tensors": len(tensors), "model": detected, "hyper_parameters": hyper_json})
 
     archive = torch.jit.script(_make_archive_class(torch)(tensors, meta))
     tmp = _atomic_target(out_path)
@@ -172,10 +196,12 @@ def random_from_keys(keylist: str, out_path: str, seed: int) -> int:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="convert_intergen",
-                                description="InterGen Lightning .ckpt -> lf tensor archive (TorchScript)")
+                                description="InterGen / InterCLIP Lightning .ckpt -> lf tensor archive (TorchScript)")
     p.add_argument("--random-from-keys", metavar="KEYLIST",
                    help="write a random Lightning-like checkpoint OUT from a key<TAB>[shape]<TAB>dtype list")
     p.add_argument("--seed", type=int, default=0, help="seed for --random-from-keys (default 0)")
+    p.add_argument("--kind", choices=sorted(KIND_CHOICES), default="auto",
+                   help="expected model of IN.ckpt (default auto: detected from the keys, stored in meta)")
     p.add_argument("paths", nargs="+", metavar="PATH", help="IN.ckpt OUT.pt, or OUT.ckpt with --random-from-keys")
     args = p.parse_args(argv)
     try:
@@ -187,7 +213,7 @@ def main(argv=None) -> int:
         else:
             if len(args.paths) != 2:
                 raise UserError(f"expected IN.ckpt OUT.pt, got {len(args.paths)} path(s)")
-            n = convert(args.paths[0], args.paths[1])
+            n = convert(args.paths[0], args.paths[1], args.kind)
             print(f"convert_intergen: wrote {args.paths[1]} ({n} tensors)")
     except UserError as e:
         print(f"convert_intergen: error: {e}", file=sys.stderr)

@@ -1,3 +1,4 @@
 lf_add_library(eval
-  SOURCES control_metrics.cpp
-  DEPS lf::core lf::motion)
+  SOURCES control_metrics.cpp evaluator.cpp metrics.cpp
+  DEPS lf::core lf::motion lf::text lf::model
+  PRIVATE_DEPS Eigen3::Eigen)
