@@ -1,0 +1,3 @@
+lf_add_library(train
+  SOURCES clip_data.cpp losses.cpp trainer.cpp
+  DEPS lf::core lf::io lf::motion lf::model lf::diffusion lf::data)

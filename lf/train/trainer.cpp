@@ -1,0 +1,418 @@
+// lf/train/trainer.cpp — the training loop, checkpoints and resume (see trainer.h).
+#include "lf/train/trainer.h"
+
+#include <torch/version.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/diffusion/schedule.h"
+#include "lf/io/checkpoint.h"
+#include "lf/io/json.h"
+#include "lf/io/npy.h"
+#include "lf/io/yaml_config.h"
+#include "lf/motion/features.h"
+#include "lf/train/amp.h"
+
+namespace fs = std::filesystem;
+
+namespace lf::train {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr uint64_t kSeedStride = 1000003;  // step generators: seed * stride + step
+constexpr uint64_t kValSeedOffset = 777;   // the validation batch's generator
+constexpr const char* kFormat = "lf-train-checkpoint";
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+void OptimConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("lr", lr, {"AdamW peak learning rate", lf::Range{0, 1}});
+  v.field("weight_decay", weight_decay, {"AdamW weight decay", lf::Range{0, 1}});
+  v.field("warmup_steps", warmup_steps, {"linear warm-up steps (0 = none)", lf::Range{0, {}}});
+  v.field("cosine", cosine, {"cosine decay of the learning rate over `steps`"});
+  v.field("grad_clip", grad_clip, {"gradient-norm clipping (0 = off)", lf::Range{0, {}}});
+  v.field("ema_decay", ema_decay, {"EMA decay of the weights (0 = off)", lf::Range{0, 0.999999}});
+}
+
+void TrainConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("source", source, {"training data", {}, {"bvh", "interhuman"}});
+  v.group("data", data, "mocap clips (source: bvh)");
+  v.group("interhuman", interhuman, "InterHuman dataset (source: interhuman)");
+  v.field("val_split", val_split, {"interhuman: split of the validation batch"});
+  v.group("model", model, "network sizes (lf::model::ModelConfig)");
+  v.group("diffusion", diffusion, "diffusion process (training uses diffusion_steps and beta_schedule)");
+  v.group("optim", optim, "optimiser and learning-rate schedule");
+  v.field("t_bar", t_bar, {"geometric losses only for t <= t_bar (InterGen T_BAR)", lf::Range{0, {}}});
+  v.field("cond_drop_prob", cond_drop_prob, {"text dropout for classifier-free guidance", lf::Range{0, 1}});
+  v.field("batch_size", batch_size, {"samples per step", lf::Range{1, 1 << 16}});
+  v.field("steps", steps, {"total optimisation steps", lf::Range{1, {}}});
+  v.field("seed", seed, {"seed of every random draw", lf::Range{0, {}}});
+  v.field("device", device, {"cpu, cuda or cuda:N"});
+  v.field("amp", amp, {"CUDA bf16 autocast of the network (libtorch >= 2)"});
+  v.field("out_dir", out_dir, {"checkpoints, statistics and train_log.csv go here"});
+  v.field("checkpoint_every", checkpoint_every, {"checkpoint every N steps (0 = only the final one)", lf::Range{0, {}}});
+  v.field("val_every", val_every, {"validation loss every N steps (0 = off)", lf::Range{0, {}}});
+  v.field("val_batch", val_batch, {"validation batch size (0 = batch_size)", lf::Range{0, 1 << 16}});
+  v.field("log_every", log_every, {"CSV row every N steps", lf::Range{1, {}}});
+  v.field("init_checkpoint", init_checkpoint, {"fine-tune from this converted InterGen / lf archive"});
+  v.field("resume", resume, {"continue from a ckpt_<step>.pt of an earlier run (its .optim.pt beside it)"});
+  v.field("stats_dir", stats_dir, {"folder with global_mean.npy / global_std.npy; empty = compute from the data"});
+  v.field("stats_samples", stats_samples, {"samples drawn to compute the statistics", lf::Range{1, {}}});
+  v.field("vocab", vocab, {"CLIP BPE vocabulary (bpe_simple_vocab_16e6.txt.gz)"});
+  v.field("tokenizer", tokenizer,
+          {"clip: CLIP BPE file `vocab`; words: a word vocabulary of the captions, embedded with the statistics in "
+           "every checkpoint", {}, {"clip", "words"}});
+  v.field("overfit_batch", overfit_batch, {"debugging: reuse step 1's batch, t and noise every step"});
+}
+
+void TrainConfig::validate() const {
+  LF_CHECK(source != "bvh" || !data.clips.empty(), "data.clips: source 'bvh' needs at least one clip");
+  if (source == "interhuman") interhuman.dataset.validate();
+  LF_CHECK(tokenizer != "words" || source == "bvh", "tokenizer: 'words' builds its vocabulary from data.captions, "
+           "so it needs source 'bvh' (got '{}')", source);
+  LF_CHECK(init_checkpoint.empty() || resume.empty(), "init_checkpoint and resume are exclusive (got both)");
+  LF_CHECK(device == "cpu" || device.rfind("cuda", 0) == 0, "device: got '{}', expected cpu, cuda or cuda:N", device);
+  LF_CHECK(!amp || amp_supported(), "amp: this libtorch ({}) has no C++ autocast; set amp: false", TORCH_VERSION);
+  LF_CHECK(!amp || device != "cpu", "amp: autocast is for CUDA; set amp: false on device cpu");
+}
+
+double learning_rate(const OptimConfig& o, int64_t s, int64_t steps) {
+  double f = o.cosine ? 0.5 * (1 + std::cos(kPi * static_cast<double>(s) / static_cast<double>(steps))) : 1.0;
+  if (o.warmup_steps > 0) f *= std::min(1.0, static_cast<double>(s + 1) / static_cast<double>(o.warmup_steps));
+  return o.lr * f;
+}
+
+std::pair<torch::Tensor, torch::Tensor> feature_stats(const std::vector<data::InterHumanBatch>& batches,
+                                                      double std_floor) {
+  LF_CHECK(!batches.empty(), "feature_stats: no batches");
+  std::vector<torch::Tensor> rows;
+  for (const auto& b : batches) {
+    auto persons = motion::split_pair(b.motions);               // (B, T, 2, 262)
+    auto valid = b.mask.to(torch::kBool);                       // (B, T)
+    rows.push_back(persons.index({valid}).reshape({-1, motion::kFeatDim}).to(torch::kFloat64));  // (N*2, 262)
+  }
+  auto all = torch::cat(rows);
+  LF_CHECK(all.size(0) >= 2, "feature_stats: fewer than two valid frames");
+  auto mean = all.mean(0), std = all.std(0, /*unbiased=*/false).clamp_min(std_floor);
+  return {mean.to(torch::kFloat32), std.to(torch::kFloat32)};
+}
+
+// ---- state ----------------------------------------------------------------------------------
+
+struct Trainer::State {
+  TrainConfig cfg;
+  TokenizeFn tokenize;
+  torch::Device device{torch::kCPU};
+  std::unique_ptr<ClipDataset> clips;
+  std::unique_ptr<data::InterHumanDataset> ih_train, ih_val;
+  model::InterGen net{nullptr};
+  std::vector<torch::Tensor> params;  // trainable (everything but the frozen CLIP tower)
+  std::vector<std::string> param_names;
+  std::unique_ptr<torch::optim::AdamW> opt;
+  std::vector<torch::Tensor> ema;     // EMA of `params` (empty = off)
+  std::optional<motion::Normalizer> norm;
+  diffusion::Schedule schedule;
+  std::map<std::string, std::pair<torch::Tensor, int64_t>> text_cache;  // caption -> (ln_final (L, W), EOT)
+  int64_t step = 0;
+  data::InterHumanBatch val_batch;
+  std::vector<std::pair<std::string, io::Json>> extra_meta;  // set_checkpoint_meta
+  torch::Tensor val_t, val_noise;
+
+  data::InterHumanBatch draw_batch(int64_t n, torch::Generator& gen, bool val) {
+    if (clips) return clips->sample_batch(n, gen);
+    auto& ds = val ? *ih_val : *ih_train;
+    std::vector<int64_t> idx;
+    for (int64_t i = 0; i < n; ++i) idx.push_back(randint(ds.size(), gen));
+    return ds.get_batch(idx, gen);
+  }
+
+  /// clipTransEncoder + clip_ln at the EOT, with gradient; the frozen CLIP tower output is cached.
+  torch::Tensor encode(const std::vector<std::string>& texts) {
+    std::vector<torch::Tensor> feats;
+    std::vector<int64_t> eot;
+    for (const auto& t : texts) {
+      auto it = text_cache.find(t);
+      if (it == text_cache.end()) {
+        torch::NoGradGuard ng;
+        auto tokens = tokenize({t}).to(torch::kInt64);  // (1, L)
+        auto f = net->clip_features(tokens.to(device))[0].detach();  // (L, W)
+        it = text_cache.emplace(t, std::make_pair(f, tokens.argmax(-1).item<int64_t>())).first;
+      }
+      feats.push_back(it->second.first);
+      eot.push_back(it->second.second);
+    }
+    auto h = net->clip_ln(net->clipTransEncoder(torch::stack(feats)));  // (B, L, W)
+    const int64_t B = h.size(0), W = h.size(2);
+    auto idx = torch::tensor(eot, torch::kInt64).to(device).view({B, 1, 1}).expand({B, 1, W});
+    return h.gather(1, idx).squeeze(1);  // (B, W)
+  }
+
+  TrainingLossResult losses(const data::InterHumanBatch& b, const torch::Tensor& cond, const torch::Tensor& t,
+                            const torch::Tensor& noise) {
+    auto mask = length_mask(b.lengths, b.motions.size(1)).to(device);  // (B, T)
+    ModelFn fn = [&](const torch::Tensor& x, const torch::Tensor& tt, const torch::Tensor& m) {
+      AmpGuard amp(cfg.amp);
+      return net->denoise(x, tt, cond, m).to(torch::kFloat32);
+    };
+    TrainingLossOptions o;
+    o.t_bar = cfg.t_bar;
+    return training_losses(fn, schedule, *norm, b.motions.to(device), t, noise.to(device), mask, o);
+  }
+
+  void save_stats(const fs::path& dir) const {
+    io::write_npy((dir / "global_mean.npy").string(), norm->mean());
+    io::write_npy((dir / "global_std.npy").string(), norm->std());
+  }
+};
+
+// ---- Trainer --------------------------------------------------------------------------------
+
+Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize) : s_(std::make_unique<State>()) {
+  validate_all(cfg);
+  LF_CHECK(static_cast<bool>(tokenize), "Trainer: no tokenizer given");
+  auto& s = *s_;
+  s.cfg = std::move(cfg);
+  s.tokenize = std::move(tokenize);
+  s.device = torch::Device(s.cfg.device);
+  if (s.cfg.source == "bvh") {
+    s.clips = std::make_unique<ClipDataset>(s.cfg.data);
+  } else {
+    s.ih_train = std::make_unique<data::InterHumanDataset>(s.cfg.interhuman.dataset);
+    LF_CHECK(s.ih_train->size() > 0, "interhuman.data_root: {}: no usable motions in split '{}'",
+             s.cfg.interhuman.dataset.data_root, s.cfg.interhuman.dataset.split);
+    if (s.cfg.val_every > 0) {
+      auto vc = s.cfg.interhuman.dataset;
+      vc.split = s.cfg.val_split;
+      vc.mirror = false;
+      s.ih_val = std::make_unique<data::InterHumanDataset>(vc);
+    }
+  }
+
+  torch::manual_seed(static_cast<uint64_t>(s.cfg.seed));  // the initial weights depend on the seed only
+  s.net = model::InterGen(s.cfg.model);
+  std::string init = s.cfg.resume.empty() ? s.cfg.init_checkpoint : s.cfg.resume;
+  if (!init.empty()) {
+    try {
+      io::load_state_dict(*s.net, io::load_tensor_archive(init), /*strict=*/true);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: checkpoint does not match model config: {}", init, e.what()));
+    }
+  }
+  s.net->to(s.device);
+  s.net->train();
+  // InterGen freezes the CLIP tower (set_requires_grad False; text_process runs it under no_grad).
+  for (auto& item : s.net->named_parameters()) {
+    const std::string& name = item.key();
+    auto& p = item.value();
+    bool frozen = name.rfind("token_embedding.", 0) == 0 || name.rfind("clip_transformer.", 0) == 0 ||
+                  name.rfind("ln_final.", 0) == 0 || name == "positional_embedding";
+    p.set_requires_grad(!frozen);
+    if (!frozen) {
+      s.params.push_back(p);
+      s.param_names.push_back(name);
+    }
+  }
+  s.opt = std::make_unique<torch::optim::AdamW>(
+      s.params, torch::optim::AdamWOptions(s.cfg.optim.lr).weight_decay(s.cfg.optim.weight_decay));
+  if (s.cfg.optim.ema_decay > 0)
+    for (const auto& p : s.params) s.ema.push_back(p.detach().clone());
+  s.schedule = diffusion::make_schedule(s.cfg.diffusion.beta_schedule, s.cfg.diffusion.diffusion_steps);
+
+  // Statistics: a resumed run reuses those beside its checkpoint; else stats_dir; else the data.
+  fs::path stats_dir = !s.cfg.resume.empty() ? fs::path(s.cfg.resume).parent_path() : fs::path(s.cfg.stats_dir);
+  if (!s.cfg.resume.empty() || !s.cfg.stats_dir.empty()) {
+    s.norm = motion::Normalizer::from_files((stats_dir / "global_mean.npy").string(),
+                                            (stats_dir / "global_std.npy").string());
+  } else {
+    auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset + 1);
+    std::vector<data::InterHumanBatch> batches;
+    for (int64_t left = s.cfg.stats_samples; left > 0; left -= s.cfg.batch_size)
+      batches.push_back(s.draw_batch(std::min(left, s.cfg.batch_size), gen, false));
+    auto [mean, std] = feature_stats(batches);
+    s.norm = motion::Normalizer(mean, std);
+  }
+  if (!s.cfg.resume.empty()) {
+    auto meta = io::parse_json(io::load_tensor_archive_meta(s.cfg.resume), s.cfg.resume);
+    LF_CHECK(meta.is_object() && meta.contains("format") && meta.at("format").as_string() == kFormat,
+             "{}: not a checkpoint written by lf train (no '{}' metadata)", s.cfg.resume, kFormat);
+    s.step = meta.at("step").as_int();
+    std::string base = s.cfg.resume.substr(0, s.cfg.resume.size() - 3);  // strip ".pt"
+    LF_CHECK(fs::exists(base + ".optim.pt"), "{}: optimizer state {}.optim.pt is missing", s.cfg.resume, base);
+    torch::load(*s.opt, base + ".optim.pt");
+    if (!s.ema.empty()) {
+      LF_CHECK(fs::exists(base + ".ema.pt"), "{}: optim.ema_decay > 0 but {}.ema.pt is missing", s.cfg.resume, base);
+      auto em = io::load_tensor_archive(base + ".ema.pt");
+      std::map<std::string, torch::Tensor> by_name(em.begin(), em.end());
+      for (size_t k = 0; k < s.ema.size(); ++k) {
+        auto it = by_name.find(s.param_names[k]);
+        LF_CHECK(it != by_name.end(), "{}.ema.pt: no tensor '{}'", base, s.param_names[k]);
+        s.ema[k] = it->second.to(s.device);
+      }
+    }
+  }
+  fs::create_directories(s.cfg.out_dir);
+  s.save_stats(s.cfg.out_dir);
+
+  if (s.cfg.val_every > 0) {
+    auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset);
+    int64_t n = s.cfg.val_batch > 0 ? s.cfg.val_batch : s.cfg.batch_size;
+    s.val_batch = s.draw_batch(n, gen, true);
+    s.val_t = sample_timesteps(n, s.schedule.size(), gen).to(s.device);
+    s.val_noise = lf::randn(s.val_batch.motions.sizes(), gen);
+  }
+}
+
+Trainer::~Trainer() = default;
+
+int64_t Trainer::step() const { return s_->step; }
+model::InterGen& Trainer::model() { return s_->net; }
+const motion::Normalizer& Trainer::normalizer() const { return *s_->norm; }
+const TrainConfig& Trainer::config() const { return s_->cfg; }
+
+TrainStats Trainer::train_step() {
+  auto& s = *s_;
+  const double t0 = now_s();
+  const int64_t draw_step = s.cfg.overfit_batch ? 0 : s.step;
+  const uint64_t seed = static_cast<uint64_t>(s.cfg.seed) * kSeedStride + static_cast<uint64_t>(draw_step);
+  auto gen = make_generator(seed);
+  torch::manual_seed(seed);  // dropout of this step (reproducible on resume)
+  auto batch = s.draw_batch(s.cfg.batch_size, gen, false);
+  const int64_t B = batch.motions.size(0);
+  auto t = sample_timesteps(B, s.schedule.size(), gen);
+  auto noise = lf::randn(batch.motions.sizes(), gen);
+  auto cond = mask_cond(s.encode(batch.texts), s.cfg.cond_drop_prob, gen).cond;  // (B, W)
+
+  const double lr = learning_rate(s.cfg.optim, s.step, s.cfg.steps);
+  for (auto& g : s.opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
+  s.net->train();
+  s.opt->zero_grad();
+  auto r = s.losses(batch, cond, t.to(s.device), noise);
+  r.terms.total.backward();
+  double max_norm = s.cfg.optim.grad_clip > 0 ? s.cfg.optim.grad_clip : std::numeric_limits<double>::infinity();
+  double gnorm = torch::nn::utils::clip_grad_norm_(s.params, max_norm);
+  s.opt->step();
+  if (!s.ema.empty()) {
+    torch::NoGradGuard ng;
+    const double d = s.cfg.optim.ema_decay;
+    for (size_t i = 0; i < s.ema.size(); ++i) s.ema[i].mul_(d).add_(s.params[i].detach(), 1 - d);
+  }
+  ++s.step;
+
+  TrainStats st;
+  st.step = s.step;
+  st.lr = lr;
+  for (const auto& [k, v] : r.terms.named()) st.terms.emplace_back(k, v.item<double>());
+  st.total = r.terms.total.item<double>();
+  st.grad_norm = gnorm;
+  st.samples_per_s = static_cast<double>(B) / std::max(now_s() - t0, 1e-9);
+  return st;
+}
+
+double Trainer::validation_loss() {
+  auto& s = *s_;
+  LF_CHECK(s.val_batch.motions.defined(), "validation_loss: val_every is 0, so no validation batch was drawn");
+  torch::NoGradGuard ng;
+  s.net->eval();
+  auto r = s.losses(s.val_batch, s.encode(s.val_batch.texts), s.val_t, s.val_noise);
+  s.net->train();
+  return r.terms.total.item<double>();
+}
+
+std::string Trainer::save_checkpoint(const std::string& stem) {
+  auto& s = *s_;
+  fs::path base = fs::path(s.cfg.out_dir) / stem;
+  auto meta = io::Json::object();
+  meta.set("format", io::Json(std::string(kFormat)));
+  meta.set("step", io::Json(s.step));
+  meta.set("model_config", io::Json(io::to_yaml(s.cfg.model)));
+  meta.set("ema", io::Json(!s.ema.empty()));
+  for (const auto& [k, v] : s.extra_meta) meta.set(k, v);
+  if (s.cfg.tokenizer == "words") {
+    auto stats = io::Json::object();
+    for (const auto& [name, t] : {std::make_pair("mean", s.norm->mean()), std::make_pair("std", s.norm->std())}) {
+      auto arr = io::Json::array();
+      auto c = t.to(torch::kCPU).to(torch::kFloat64).contiguous();  // (262,)
+      for (int64_t i = 0; i < c.numel(); ++i) arr.push_back(io::Json(c.data_ptr<double>()[i]));
+      stats.set(name, arr);
+    }
+    meta.set(kMetaNormalizer, stats);
+  }
+  std::string model_path = base.string() + ".pt";
+  io::save_tensor_archive(model_path, io::module_state(*s.net), meta.dump());
+  torch::save(*s.opt, base.string() + ".optim.pt");
+  if (!s.ema.empty()) {
+    std::map<std::string, torch::Tensor> ema_by_name;
+    for (size_t k = 0; k < s.ema.size(); ++k) ema_by_name[s.param_names[k]] = s.ema[k];
+    io::TensorMap em = io::module_state(*s.net);
+    for (auto& [name, t] : em)
+      if (auto it = ema_by_name.find(name); it != ema_by_name.end()) t = it->second;
+    io::save_tensor_archive(base.string() + ".ema.pt", em, meta.dump());
+  }
+  return model_path;
+}
+
+void Trainer::set_checkpoint_meta(const std::string& key, io::Json value) {
+  for (auto& kv : s_->extra_meta)
+    if (kv.first == key) {
+      kv.second = std::move(value);
+      return;
+    }
+  s_->extra_meta.emplace_back(key, std::move(value));
+}
+
+TrainResult Trainer::run(const StepCallback& cb) {
+  auto& s = *s_;
+  TrainResult res;
+  res.first_step = s.step;
+  const double start = now_s();
+  fs::path csv_path = fs::path(s.cfg.out_dir) / "train_log.csv";
+  const bool fresh = s.step == 0 || !fs::exists(csv_path);
+  std::ofstream csv(csv_path, fresh ? std::ios::trunc : std::ios::app);
+  LF_CHECK(csv.good(), "{}: cannot write the training log", csv_path.string());
+  std::vector<std::string> keys;
+  for (const auto& kv : LossTerms{}.named()) keys.push_back(kv.first);
+  if (fresh) {
+    csv << "step,lr";
+    for (const auto& k : keys) csv << "," << k;
+    csv << ",grad_norm,val_total,samples_per_s,elapsed_s\n";
+  }
+  while (s.step < s.cfg.steps) {
+    TrainStats st = train_step();
+    st.elapsed_s = now_s() - start;
+    if (s.cfg.val_every > 0 && (st.step % s.cfg.val_every == 0 || st.step == s.cfg.steps)) {
+      st.validated = true;
+      st.val_total = validation_loss();
+      res.val_losses.emplace_back(st.step, st.val_total);
+    }
+    if (s.cfg.checkpoint_every > 0 && st.step % s.cfg.checkpoint_every == 0)
+      st.checkpoint = save_checkpoint(fmt::format("ckpt_{}", st.step));
+    res.losses.push_back(st.total);
+    if (st.step % s.cfg.log_every == 0 || st.validated || st.step == s.cfg.steps) {
+      csv << st.step << "," << fmt::format("{:.6g}", st.lr);
+      for (const auto& kv : st.terms) csv << "," << fmt::format("{:.8g}", kv.second);
+      csv << "," << fmt::format("{:.6g}", st.grad_norm) << ","
+          << (st.validated ? fmt::format("{:.8g}", st.val_total) : std::string()) << ","
+          << fmt::format("{:.4g}", st.samples_per_s) << "," << fmt::format("{:.3f}", st.elapsed_s) << "\n";
+      csv.flush();
+    }
+    if (cb && !cb(st)) break;
+  }
+  res.final_checkpoint = save_checkpoint("final");
+  res.last_step = s.step;
+  res.seconds = now_s() - start;
+  return res;
+}
+
+}  // namespace lf::train

@@ -1,0 +1,230 @@
+// lf::train losses: parity with the upstream InterGen training objective (golden set
+// intergen-tiny, losses.json: given_prediction and network_prediction), finite-difference
+// gradient checks of every term on small float64 inputs, and the mask / dropout semantics.
+#include <torch/torch.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/diffusion/schedule.h"
+#include "lf/io/checkpoint.h"
+#include "lf/io/json.h"
+#include "lf/io/npy.h"
+#include "lf/model/intergen.h"
+#include "lf/motion/features.h"
+#include "lf/train/losses.h"
+#include "tests/support/testing.h"
+
+namespace {
+
+namespace tr = lf::train;
+
+constexpr double kRelTol = 1e-4;       // brief: every term within 1e-4 relative
+constexpr double kGradTol = 1e-6;      // central differences in float64, gradients scaled to O(1)
+constexpr int64_t kDiffusionSteps = 1000;
+
+std::string golden_path(const std::string& name) { return lf::test::shared_path("golden/intergen-tiny/" + name); }
+torch::Tensor golden(const std::string& name) { return lf::io::read_npy(golden_path(name)); }
+
+lf::motion::Normalizer golden_normalizer() {
+  return lf::motion::Normalizer::from_files(golden_path("global_mean.npy"), golden_path("global_std.npy"));
+}
+
+/// |a - b| / |b| (|a| when b == 0).
+double rel_err(double a, double b) { return b == 0 ? std::abs(a) : std::abs(a - b) / std::abs(b); }
+
+void expect_terms_match(const tr::LossTerms& terms, const lf::io::Json& expected, double inter_total,
+                        const char* which) {
+  int checked = 0;
+  for (const auto& [key, value] : terms.named()) {
+    double want = key == "inter_total" ? inter_total : expected.at(key).as_number();
+    double got = value.item<double>();
+    double e = rel_err(got, want);
+    std::printf("[ parity   ] %s %-11s got %.9g want %.9g rel %.2e\n", which, key.c_str(), got, want, e);
+    EXPECT_LE(e, kRelTol) << which << " " << key << ": got " << got << ", expected " << want;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 14);
+}
+
+/// The inputs of the golden loss call (README: losses.json).
+struct GoldenLossBatch {
+  torch::Tensor raw = golden("loss_motions_raw.npy");              // (4, 24, 524)
+  torch::Tensor t = golden("loss_t.npy").to(torch::kInt64);        // (4,)
+  torch::Tensor noise = golden("loss_noise.npy");                  // (4, 24, 524)
+  torch::Tensor mask = golden("loss_mask.npy").select(-1, 0);      // (4, 24)
+  lf::io::Json json = lf::io::read_json(golden_path("losses.json"));
+};
+
+TEST(TrainLossGolden, GivenPredictionMatchesUpstreamEveryTerm) {
+  GoldenLossBatch g;
+  auto pred = golden("loss_pred.npy");  // (4, 24, 524)
+  auto schedule = lf::diffusion::make_schedule("cosine", kDiffusionSteps);
+  auto norm = golden_normalizer();
+  int calls = 0;
+  tr::ModelFn model = [&](const torch::Tensor& x_t, const torch::Tensor& t, const torch::Tensor& mask) {
+    ++calls;
+    EXPECT_TRUE(torch::equal(t, g.t));
+    EXPECT_TRUE(torch::equal(mask, g.mask));
+    EXPECT_EQ(x_t.sizes(), pred.sizes());
+    return pred;
+  };
+  auto r = tr::training_losses(model, schedule, norm, g.raw, g.t, g.noise, g.mask);
+  EXPECT_EQ(calls, 1);
+  EXPECT_TRUE(lf::test::AllClose(r.target, golden("loss_target.npy"), 1e-5));
+  auto tm = tr::timestep_mask(g.t, tr::kDefaultTBar);
+  EXPECT_TRUE(torch::equal(tm, torch::tensor({1.f, 1.f, 0.f, 1.f})));  // losses.json timestep_mask
+  expect_terms_match(r.terms, g.json.at("given_prediction"), g.json.at("given_prediction_inter_total").as_number(),
+                     "given");
+}
+
+TEST(TrainLossGolden, NetworkPredictionMatchesUpstreamEveryTerm) {
+  GoldenLossBatch g;
+  lf::model::InterGen net(lf::model::ModelConfig::golden_tiny());
+  lf::io::load_state_dict(*net, lf::io::load_tensor_archive(LF_GOLDEN_TINY_ARCHIVE), /*strict=*/true);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  auto cond = golden("loss_cond.npy");  // (4, 64), row 1 zeroed as mask_cond does
+  tr::ModelFn model = [&](const torch::Tensor& x_t, const torch::Tensor& t, const torch::Tensor& mask) {
+    return net->denoise(x_t, t, cond, mask);
+  };
+  auto r = tr::training_losses(model, lf::diffusion::make_schedule("cosine", kDiffusionSteps), golden_normalizer(),
+                               g.raw, g.t, g.noise, g.mask);
+  auto d = lf::test::diff(r.pred, golden("loss_net_out.npy"));
+  std::printf("[ parity   ] network output: max abs %.3g, max rel %.3g\n", d.max_abs, d.max_rel);
+  EXPECT_LE(d.max_rel, 1e-5);
+  expect_terms_match(r.terms, g.json.at("network_prediction"), g.json.at("network_prediction_inter_total").as_number(),
+                     "network");
+}
+
+// ---- finite-difference gradient checks ------------------------------------------------------
+
+/// Small float64 pair joints from the golden motion (real poses, feet on the floor, persons ~1-2 m
+/// apart) for B = 2, T = 4, so every threshold mask (DM, JA, FC) has active entries.
+struct SmallJoints {
+  torch::Tensor tgt, pred, mask, tmask;
+  SmallJoints() {
+    auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64);  // (4, 24, 524)
+    auto pick = raw.index_select(0, torch::tensor({0, 1})).slice(1, 2, 6);  // (2, 4, 524), sample 1 = `copy` pair
+    tgt = lf::motion::slice(lf::motion::split_pair(pick), lf::motion::kPos).reshape({2, 4, 2, 22, 3}).clone();
+    auto gen = lf::make_generator(7);
+    pred = tgt + 0.02 * lf::randn(tgt.sizes(), gen).to(torch::kFloat64);
+    mask = torch::tensor({1., 1., 1., 1., 1., 1., 1., 0.}, torch::kFloat64).view({2, 4});
+    tmask = torch::tensor({1., 1.}, torch::kFloat64);
+  }
+};
+
+/// gradcheck_error of f at x, with f rescaled so that its largest gradient entry is 1 (the check
+/// is then relative). Also asserts the gradient is non-trivial.
+double scaled_gradcheck(const std::function<torch::Tensor(const torch::Tensor&)>& f, const torch::Tensor& x) {
+  auto xr = x.detach().clone().requires_grad_(true);
+  auto g = torch::autograd::grad({f(xr)}, {xr})[0];
+  double gmax = g.abs().max().item<double>();
+  EXPECT_GT(gmax, 1e-8) << "gradient is zero: the check would be vacuous";
+  return lf::test::gradcheck_error([&](const torch::Tensor& y) { return f(y) / gmax; }, x);
+}
+
+TEST(TrainLossGrad, PairTermsMatchFiniteDifferences) {
+  SmallJoints s;
+  // Sanity: the masks of DM / JA are active on this data.
+  auto dt = torch::cdist(s.tgt.select(2, 0).reshape({-1, 22, 3}), s.tgt.select(2, 1).reshape({-1, 22, 3}));
+  ASSERT_GT((dt < tr::kJointAffinityThresh).sum().item<int64_t>(), 0);
+  ASSERT_GT((dt < tr::kDistanceMapThresh).sum().item<int64_t>(), 0);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::distance_map_loss(p, s.tgt, s.mask, s.tmask); },
+                             s.pred), kGradTol);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::joint_affinity_loss(p, s.tgt, s.mask, s.tmask); },
+                             s.pred), kGradTol);
+  EXPECT_LT(scaled_gradcheck(
+                [&](const torch::Tensor& p) { return tr::relative_orientation_loss(p, s.tgt, s.mask, s.tmask); },
+                s.pred), kGradTol);
+}
+
+TEST(TrainLossGrad, PersonTermsMatchFiniteDifferences) {
+  SmallJoints s;
+  auto pp = s.pred.select(2, 0).contiguous(), tp = s.tgt.select(2, 0).contiguous();  // (2, 4, 22, 3)
+  // Feet of the real motion are on the floor and nearly still: some contacts are detected.
+  auto fc = tr::foot_contact_loss(pp, s.mask, s.tmask);
+  EXPECT_GT(fc.item<double>(), 0);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::velocity_loss(p, tp, s.mask, s.tmask); }, pp),
+            kGradTol);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::bone_length_loss(p, tp, s.mask, s.tmask); }, pp),
+            kGradTol);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::foot_contact_loss(p, s.mask, s.tmask); }, pp),
+            kGradTol);
+}
+
+TEST(TrainLossGrad, SimpleAndTotalMatchFiniteDifferences) {
+  auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, 2);  // (2, 2, 524)
+  auto norm = golden_normalizer();
+  auto target = norm.normalize(raw);
+  auto gen = lf::make_generator(3);
+  auto pred = target + 0.05 * lf::randn(target.sizes(), gen).to(torch::kFloat64);
+  auto mask = torch::tensor({1., 1., 1., 0.}, torch::kFloat64).view({2, 2});
+  auto tmask = torch::tensor({1., 0.}, torch::kFloat64);
+  auto p4 = pred.view({2, 2, 2, 262}), t4 = target.view({2, 2, 2, 262});
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::simple_loss(p, t4, mask); }, p4), kGradTol);
+  EXPECT_LT(scaled_gradcheck(
+                [&](const torch::Tensor& p) { return tr::compute_losses(p, target, mask, tmask, norm).total; }, pred),
+            kGradTol);
+}
+
+// ---- semantics ----------------------------------------------------------------------------
+
+TEST(TrainLossSemantics, GeometricTermsIgnoreSamplesAboveTBarButRoDoesNot) {
+  SmallJoints s;
+  auto only_first = torch::tensor({1., 0.}, torch::kFloat64);
+  auto pp = s.pred.select(2, 0), tp = s.tgt.select(2, 0);
+  // VEL with sample 1 masked out equals VEL of sample 0 alone.
+  auto v_masked = tr::velocity_loss(pp, tp, s.mask, only_first);
+  auto v_first = tr::velocity_loss(pp.slice(0, 0, 1), tp.slice(0, 0, 1), s.mask.slice(0, 0, 1),
+                                   torch::ones({1}, torch::kFloat64));
+  EXPECT_NEAR(v_masked.item<double>(), v_first.item<double>(), 1e-12);
+  // RO (upstream quirk): the whole-batch mean, unchanged by which samples pass t <= T_BAR.
+  auto ro_all = tr::relative_orientation_loss(s.pred, s.tgt, s.mask, s.tmask).item<double>();
+  auto ro_one = tr::relative_orientation_loss(s.pred, s.tgt, s.mask, only_first).item<double>();
+  EXPECT_NEAR(ro_all, ro_one, 1e-6 * ro_all);
+  auto ro_first = tr::relative_orientation_loss(s.pred.slice(0, 0, 1), s.tgt.slice(0, 0, 1), s.mask.slice(0, 0, 1),
+                                                torch::ones({1}, torch::kFloat64)).item<double>();
+  EXPECT_GT(std::abs(ro_all - ro_first), 1e-3 * ro_all);
+  // No sample below T_BAR: every damped term is 0.
+  EXPECT_EQ(tr::relative_orientation_loss(s.pred, s.tgt, s.mask, torch::zeros({2}, torch::kFloat64)).item<double>(), 0);
+}
+
+TEST(TrainLossSemantics, LengthMaskAndTimestepMask) {
+  auto m = tr::length_mask(torch::tensor({3, 1}, torch::kInt64), 4);
+  EXPECT_TRUE(torch::equal(m, torch::tensor({1.f, 1.f, 1.f, 0.f, 1.f, 0.f, 0.f, 0.f}).view({2, 4})));
+  auto golden_mask = golden("loss_mask.npy").select(-1, 0);
+  EXPECT_TRUE(torch::equal(tr::length_mask(golden("loss_lens.npy").to(torch::kInt64), 24), golden_mask));
+  EXPECT_TRUE(torch::equal(tr::timestep_mask(torch::tensor({700, 701, 0}, torch::kInt64), 700),
+                           torch::tensor({1.f, 0.f, 1.f})));
+}
+
+TEST(TrainLossSemantics, MaskCondDropsAboutTenPercentOfRowsReproducibly) {
+  auto cond = torch::ones({4000, 3});
+  auto g1 = lf::make_generator(11), g2 = lf::make_generator(11);
+  auto a = tr::mask_cond(cond, tr::kCondDropProb, g1), b = tr::mask_cond(cond, tr::kCondDropProb, g2);
+  EXPECT_TRUE(torch::equal(a.cond, b.cond));
+  double dropped = 1.0 - a.keep.mean().item<double>();
+  EXPECT_NEAR(dropped, 0.1, 0.015);
+  // Dropped rows are exactly zero, kept rows unchanged.
+  EXPECT_TRUE(torch::equal(a.cond.sum(1), 3 * a.keep));
+  EXPECT_THROW(tr::mask_cond(cond, 1.5, g1), lf::Error);
+}
+
+TEST(TrainLossSemantics, BadShapesAreErrors) {
+  auto schedule = lf::diffusion::make_schedule("cosine", 10);
+  auto norm = golden_normalizer();
+  tr::ModelFn model = [](const torch::Tensor& x, const torch::Tensor&, const torch::Tensor&) { return x; };
+  auto x = torch::zeros({2, 5, 524});
+  auto mask = torch::ones({2, 5});
+  EXPECT_THROW(tr::training_losses(model, schedule, norm, torch::zeros({2, 5, 262}), torch::zeros({2}, torch::kInt64),
+                                   x, mask), lf::Error);
+  EXPECT_THROW(tr::training_losses(model, schedule, norm, x, torch::tensor({0, 10}, torch::kInt64), x, mask),
+               lf::Error);  // t outside the schedule
+  EXPECT_NO_THROW(tr::training_losses(model, schedule, norm, x, torch::tensor({0, 9}, torch::kInt64), x, mask));
+}
+
+}  // namespace
