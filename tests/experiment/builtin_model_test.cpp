@@ -1,0 +1,143 @@
+// A self-contained archive (embedded word vocabulary + normalisation statistics, as lf train
+// writes with `tokenizer: words`) generates with assets.vocab / mean / std pointing at files that
+// do not exist; an archive without them still needs the CLIP BPE file.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "lf/core/error.h"
+#include "lf/experiment/generate.h"
+#include "lf/experiment/pipeline.h"
+#include "lf/io/checkpoint.h"
+#include "lf/model/intergen.h"
+#include "lf/motion/features.h"
+#include "lf/train/trainer.h"
+#include "tests/support/testing.h"
+
+namespace lf::experiment {
+namespace {
+
+constexpr int64_t kVocab = 16;
+constexpr int64_t kFrames = 6;
+
+model::ModelConfig small_model() {
+  model::ModelConfig m;
+  m.num_layers = 1;
+  m.num_heads = 2;
+  m.latent_dim = 16;
+  m.ff_size = 32;
+  m.clip_width = 16;
+  m.clip_layers = 1;
+  m.clip_heads = 2;
+  m.clip_vocab_size = kVocab;
+  m.text_enc_layers = 1;
+  m.text_enc_heads = 2;
+  m.text_enc_ff_size = 32;
+  return m;
+}
+
+/// Writes an archive of a fresh small model; with_assets adds the vocabulary and statistics.
+std::string write_archive(const test::TempDir& dir, bool with_assets, const torch::Tensor& mean,
+                          const torch::Tensor& std) {
+  torch::manual_seed(3);
+  model::InterGen net(small_model());
+  auto meta = io::Json::object();
+  meta.set("format", io::Json(std::string("lf-train-checkpoint")));
+  if (with_assets) {
+    auto tok = text::WordTokenizer::build({"two people walk | shake hands"}, kVocab);
+    meta.set(train::kMetaTextVocab, word_vocab_json(tok, 77));
+    auto stats = io::Json::object();
+    for (const auto& [name, t] : {std::make_pair("mean", mean), std::make_pair("std", std)}) {
+      auto arr = io::Json::array();
+      for (int64_t i = 0; i < t.numel(); ++i) arr.push_back(io::Json(t[i].item<double>()));
+      stats.set(name, arr);
+    }
+    meta.set(train::kMetaNormalizer, stats);
+  }
+  std::string path = dir.file(with_assets ? "self_contained.pt" : "plain.pt");
+  io::save_tensor_archive(path, io::module_state(*net), meta.dump());
+  return path;
+}
+
+GenerateConfig config_for(const std::string& checkpoint) {
+  GenerateConfig cfg;
+  cfg.model = small_model();
+  cfg.diffusion.strategy = "ddim4";
+  cfg.assets.checkpoint = checkpoint;
+  cfg.assets.vocab = "/nonexistent/bpe_simple_vocab_16e6.txt.gz";
+  cfg.assets.mean = "/nonexistent/global_mean.npy";
+  cfg.assets.std = "/nonexistent/global_std.npy";
+  cfg.text = "Two people walk and wave";
+  cfg.length = kFrames;
+  return cfg;
+}
+
+TEST(BuiltinModel, EmbeddedVocabAndStatsReplaceTheAssetFiles) {
+  test::TempDir dir;
+  auto mean = torch::linspace(-1, 1, motion::kFeatDim);  // (262,)
+  auto std = torch::linspace(0.5, 2, motion::kFeatDim);  // (262,)
+  auto path = write_archive(dir, true, mean, std);
+
+  InterGenPipeline pipe(small_model(), path, torch::kCPU);
+  ASSERT_TRUE(pipe.has_embedded_vocab());
+  ASSERT_TRUE(pipe.has_embedded_stats());
+  pipe.set_tokenizer("/nonexistent/bpe.txt.gz");  // not opened: the embedded vocabulary stays
+  // words: hands 2, people 3, shake 4, two 5, walk 6; SOT 14, EOT 15
+  auto tokens = pipe.tokenize({"Two people walk and wave"});  // (1, 77)
+  std::vector<int64_t> head(tokens.data_ptr<int64_t>(), tokens.data_ptr<int64_t>() + 8);
+  EXPECT_EQ(head, (std::vector<int64_t>{14, 5, 3, 6, 1, 1, 15, 0}));
+  EXPECT_EQ(pipe.unknown_words("Two people walk and wave"), (std::vector<std::string>{"and", "wave"}));
+  EXPECT_TRUE(torch::equal(pipe.embedded_normalizer().mean(), mean));
+
+  auto cfg = config_for(path);
+  auto r = generate(cfg);
+  ASSERT_EQ(r.motion.sizes(), (std::vector<int64_t>{1, kFrames, 2, motion::kFeatDim}));
+  EXPECT_TRUE(torch::isfinite(r.motion).all().item<bool>());
+  // Denormalised with the embedded statistics: motion = x0 * std + mean.
+  auto expect = r.motion_normalised.view({1, kFrames, 2, motion::kFeatDim}) * std + mean;
+  EXPECT_LT((r.motion - expect).abs().max().item<double>(), 1e-5);
+  // The explicitly set (nonexistent) asset paths are reported as ignored, the unknown words too.
+  std::string notes;
+  for (const auto& n : r.notes) notes += n + "\n";
+  EXPECT_NE(notes.find("assets.vocab '/nonexistent/bpe_simple_vocab_16e6.txt.gz' ignored"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("assets.mean"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("assets.std"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("unknown: and, wave"), std::string::npos) << notes;
+
+  // With the default asset paths nothing is noted about them.
+  auto cfg2 = config_for(path);
+  cfg2.assets = AssetsConfig{};
+  cfg2.assets.checkpoint = path;
+  cfg2.text = "two people shake hands";
+  auto r2 = generate(cfg2);
+  EXPECT_TRUE(r2.notes.empty());
+}
+
+TEST(BuiltinModel, ArchiveWithoutEmbeddedAssetsStillNeedsTheBpeFile) {
+  test::TempDir dir;
+  auto path = write_archive(dir, false, {}, {});
+  InterGenPipeline pipe(small_model(), path, torch::kCPU);
+  EXPECT_FALSE(pipe.has_embedded_vocab());
+  EXPECT_FALSE(pipe.has_embedded_stats());
+  auto cfg = config_for(path);
+  try {
+    GenerationSession s(cfg);
+    FAIL() << "expected an error for the missing BPE file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/bpe_simple_vocab_16e6.txt.gz"), std::string::npos) << e.what();
+  }
+}
+
+TEST(BuiltinModel, VocabularyOfAnotherTableSizeIsRejected) {
+  test::TempDir dir;
+  auto path = write_archive(dir, true, torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  auto m = small_model();
+  auto j = word_vocab_json(text::WordTokenizer::build({"a b"}, 32), 77);
+  EXPECT_EQ(word_vocab_from_json(j, "x").vocab_size(), 32);
+  EXPECT_THROW(word_vocab_from_json(io::Json::object(), "x"), Error);
+  m.clip_vocab_size = 32;  // the archive's token table (16 rows) no longer matches either
+  EXPECT_THROW(InterGenPipeline(m, path, torch::kCPU), Error);
+}
+
+}  // namespace
+}  // namespace lf::experiment
