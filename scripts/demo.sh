@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # scripts/demo.sh — the README's main command. Installs missing Debian packages, builds lf (reusing
-# build/), then runs the best demo that exists today: a text-to-motion generation with the
-# golden tiny InterGen weights (random weights produced by the reference code, converted once with
-# scripts/convert_intergen.py), followed by the parity check against the reference outputs.
-# Outputs: out/demo/{motion.npy, joints.npy, report.json, config.yaml}.
+# build/), then generates "Two people are dancing together." with the leader (person 1) on a 1 m
+# circle under both guidance modules, renders it, exports it, and (when ../shared is there) checks
+# parity against the reference outputs. Weights: the built-in model models/lf-tiny-cmu.pt (trained
+# with lf train on real mocap; it carries its own vocabulary and statistics, so no file from
+# ../shared is needed — models/README.md).
+# Outputs: out/demo/{motion.npy, joints.npy, report.json, config.yaml, trajectory_1.csv,
+#   render.mp4, contact_sheet.png, person1.bvh, person2.bvh, pair.bvh, joints.json}.
 # Pass --checkpoint FILE (a converted InterGen checkpoint) and --config configs/generate/intergen.yaml
 # to generate with the released model instead.
 set -euo pipefail
@@ -15,13 +18,13 @@ lf_build build lf_cli >/dev/null
 SHARED="${LF_SHARED_DIR:-../shared}"
 GOLDEN="$SHARED/golden/intergen-tiny"
 args=("$@")
-if [ ${#args[@]} -eq 0 ]; then
-  [ -f "$GOLDEN/checkpoint.ckpt" ] || { echo "demo: $GOLDEN/checkpoint.ckpt not found (set LF_SHARED_DIR, or pass --checkpoint FILE --config FILE)" >&2; exit 2; }
-  mkdir -p out
-  [ -f out/intergen-tiny.pt ] || "$(lf_python)" scripts/convert_intergen.py "$GOLDEN/checkpoint.ckpt" out/intergen-tiny.pt
-  args=(--config configs/generate/tiny.yaml --checkpoint out/intergen-tiny.pt)
-fi
-./build/apps/lf/lf generate "${args[@]}" --text "Two people are dancing together." --out out/demo
+# Default: the built-in model. Pass --config FILE --checkpoint FILE for converted InterGen weights.
+[ ${#args[@]} -eq 0 ] && args=(--config configs/generate/builtin.yaml)
+LF=./build/apps/lf/lf
+$LF generate "${args[@]}" --text "Two people are dancing together." \
+  --trajectory configs/trajectories/circle_r1.csv --leader 1 --out out/demo
+$LF render out/demo
+$LF export out/demo --format bvh,json,npy --out out/demo
 echo "demo: wrote $(ls out/demo | tr '\n' ' ')to out/demo/"
 if [ -d "$GOLDEN" ]; then
   ./build/apps/lf/lf verify-reference "$GOLDEN"

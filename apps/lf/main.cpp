@@ -21,6 +21,11 @@ struct Command {
 const Command kCommands[] = {
     {"generate", lf::cli::cmd_generate, "text -> two-person motion (motion.npy, joints.npy, report.json)"},
     {"verify-reference", lf::cli::cmd_verify_reference, "parity of lf against a golden directory of reference outputs"},
+    {"eval", lf::cli::cmd_eval, "the InterGen evaluation protocol + control metrics on an InterHuman split"},
+    {"ablate", lf::cli::cmd_ablate, "a grid of config variations, each cell a batch of generations; tables + plots"},
+    {"render", lf::cli::cmd_render, "MP4 video + PNG contact sheet of a generation folder or a joints .npy"},
+    {"export", lf::cli::cmd_export, "a generation folder or joints .npy -> BVH / JSON / InterGen NPY"},
+    {"train", lf::cli::cmd_train, "train / fine-tune InterGen with its losses (checkpoints, CSV log, loss curve)"},
     {"info", lf::cli::cmd_info, "summary of a model config and/or a converted checkpoint"},
 };
 

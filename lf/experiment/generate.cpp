@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <tuple>
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
@@ -64,71 +66,127 @@ io::Json versions_json() {
   return v;
 }
 
-GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
-  validate_all(cfg);
-  if (cfg.threads > 0) torch::set_num_threads(static_cast<int>(cfg.threads));
-  torch::Device device = parse_device(cfg.device, "device");
-  GenerateResult r;
+GenerationSession::GenerationSession(const GenerateConfig& cfg) : cfg_(cfg) {
+  validate_all(cfg_);
+  if (cfg_.threads > 0) torch::set_num_threads(static_cast<int>(cfg_.threads));
+  torch::Device device = parse_device(cfg_.device, "device");
   Timer timer;
-  InterGenPipeline pipe(cfg.model, cfg.assets.checkpoint, device);
-  pipe.set_tokenizer(cfg.assets.vocab);
-  auto norm = motion::Normalizer::from_files(cfg.assets.mean, cfg.assets.std);
-  r.seconds_load = timer.seconds();
+  pipe_ = std::make_unique<InterGenPipeline>(cfg_.model, cfg_.assets.checkpoint, device);
+  // A self-contained checkpoint (lf train tokenizer: words) brings its vocabulary and statistics;
+  // the asset files are then not opened (an explicitly set path is reported as ignored).
+  const AssetsConfig defaults;
+  if (pipe_->has_embedded_vocab()) {
+    if (cfg_.assets.vocab != defaults.vocab)
+      notes_.push_back(fmt::format("assets.vocab '{}' ignored: the checkpoint carries its own word vocabulary",
+                                   cfg_.assets.vocab));
+  } else {
+    pipe_->set_tokenizer(cfg_.assets.vocab);
+  }
+  if (pipe_->has_embedded_stats()) {
+    for (const auto& [key, value, def] : {std::make_tuple("mean", cfg_.assets.mean, defaults.mean),
+                                          std::make_tuple("std", cfg_.assets.std, defaults.std)})
+      if (value != def)
+        notes_.push_back(fmt::format("assets.{} '{}' ignored: the checkpoint carries its own normalisation statistics",
+                                     key, value));
+    norm_ = std::make_unique<motion::Normalizer>(pipe_->embedded_normalizer());
+  } else {
+    norm_ = std::make_unique<motion::Normalizer>(motion::Normalizer::from_files(cfg_.assets.mean, cfg_.assets.std));
+  }
+  seconds_load_ = timer.seconds();
+}
 
-  timer.reset();
-  std::vector<std::string> texts(static_cast<size_t>(cfg.num_samples), cfg.text);
-  auto cond = pipe.encode_texts(texts);  // (N, W)
+GenerationSession::~GenerationSession() = default;
+
+std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length) const {
+  std::vector<LeaderTarget> targets;
+  if (cfg_.trajectory.empty()) return targets;
+  const auto leaders = guidance::leader_persons(cfg_.guidance.pace.leader);
+  for (size_t i = 0; i < leaders.size(); ++i)
+    targets.push_back({leaders[i], guidance::read_trajectory(cfg_.trajectory.at(i), length, guidance::kDefaultFps,
+                                                             leaders[i])});
+  return targets;
+}
+
+GenerateResult GenerationSession::run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
+                                      const std::vector<LeaderTarget>& targets, uint64_t seed,
+                                      const ProgressFn& progress) {
+  const int64_t n = static_cast<int64_t>(texts.size());
+  LF_CHECK(n >= 1 && x_T.dim() == 3 && x_T.size(0) == n && x_T.size(2) == 2 * motion::kFeatDim,
+           "generate: initial noise: got {}, expected ({}, T, {})", detail::shape_str(x_T.sizes().vec()), n,
+           2 * motion::kFeatDim);
+  const int64_t length = x_T.size(1);
+  LF_CHECK(length >= 1 && length <= cfg_.model.max_len, "generate: length: got {}, expected 1..{}", length,
+           cfg_.model.max_len);
+  GenerateResult r;
+  r.seconds_load = seconds_load_;
+  r.targets = targets;
+  r.notes = notes_;
+  std::vector<std::string> unknown;
+  std::string listed;
+  for (const auto& t : texts)
+    for (const auto& w : pipe_->unknown_words(t))
+      if (std::find(unknown.begin(), unknown.end(), w) == unknown.end()) {
+        listed += (unknown.empty() ? "" : ", ") + w;
+        unknown.push_back(w);
+      }
+  if (!unknown.empty())
+    r.notes.push_back(fmt::format("text: {} word(s) outside the checkpoint's vocabulary read as unknown: {}",
+                                  unknown.size(), listed));
+  Timer timer;
+  auto cond = pipe_->encode_texts(texts);  // (N, W)
   r.seconds_text = timer.seconds();
 
-  const int64_t n = cfg.num_samples, f = 2 * motion::kFeatDim;
-  torch::Tensor x_T;
-  auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
-  if (!cfg.noise.empty()) {
-    x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
-  } else {
-    x_T = lf::randn({n, cfg.length, f}, gen);
-  }
-
   diffusion::SampleOptions opt;
-  const auto sched = diffusion::sampling_schedule(cfg.diffusion);
+  const auto sched = diffusion::sampling_schedule(cfg_.diffusion);
   std::unique_ptr<guidance::GuidanceChain> chain;
-  if (!cfg.trajectory.empty()) {
-    const auto leaders = guidance::leader_persons(cfg.guidance.pace.leader);
+  if (!targets.empty()) {
     std::vector<guidance::Trajectory> per_sample;
-    for (size_t i = 0; i < leaders.size(); ++i)
-      r.targets.push_back({leaders[i], guidance::read_trajectory(cfg.trajectory[i], cfg.length, guidance::kDefaultFps,
-                                                                 leaders[i])});
     for (int64_t k = 0; k < n; ++k)
-      for (const auto& t : r.targets) per_sample.push_back(t.trajectory);
-    guidance::GuidanceConfig gc = cfg.guidance;
-    if (leaders.size() > 1 && gc.adapter.enabled) {
+      for (const auto& t : targets) per_sample.push_back(t.trajectory);
+    guidance::GuidanceConfig gc = cfg_.guidance;
+    if (targets.size() > 1 && gc.adapter.enabled) {
       gc.adapter.enabled = false;
       r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
     }
-    chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, norm, sched.timestep_map,
-                                                      cfg.diffusion.diffusion_steps,
-                                                      static_cast<uint64_t>(cfg.seed) + 1);
+    chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, *norm_, sched.timestep_map,
+                                                      cfg_.diffusion.diffusion_steps, seed + 1);
     opt.hooks.push_back(chain.get());
   }
   Timer step_timer;
-  int64_t total = static_cast<int64_t>(sched.timestep_map.size());
+  const int64_t total = static_cast<int64_t>(sched.timestep_map.size());
   opt.on_step = [&](const diffusion::StepState& s) {
     r.steps.push_back({s.iteration, s.t, step_timer.seconds()});
     step_timer.reset();
     if (progress) progress(s.iteration + 1, total);
     return true;
   };
+  auto gen = make_generator(seed);
   timer.reset();
-  auto res = pipe.sample(cond, x_T, cfg.diffusion, opt, &gen);
+  auto res = pipe_->sample(cond, x_T.to(pipe_->device()), cfg_.diffusion, opt, &gen);
   r.seconds_sample = timer.seconds();
 
-  r.motion_normalised = res.x0.to(torch::kCPU);                                              // (N, T, 524)
-  r.motion = norm.denormalize(r.motion_normalised.view({n, cfg.length, 2, motion::kFeatDim}));  // (N, T, 2, 262)
-  r.joints = motion::positions(r.motion).permute({0, 2, 1, 3, 4}).contiguous();            // (N, 2, T, 22, 3)
+  r.motion_normalised = res.x0.to(torch::kCPU);                                                // (N, T, 524)
+  r.motion = norm_->denormalize(r.motion_normalised.view({n, length, 2, motion::kFeatDim}));  // (N, T, 2, 262)
+  r.joints = motion::positions(r.motion).permute({0, 2, 1, 3, 4}).contiguous();              // (N, 2, T, 22, 3)
   if (chain) r.guidance_steps = chain->stats();
-  r.metrics = generation_metrics(r.joints, r.targets, cfg.guidance.adapter.capsules);
+  r.metrics = generation_metrics(r.joints, r.targets, cfg_.guidance.adapter.capsules);
   if (chain) r.metrics.set("guidance", guidance_stats_json(r.guidance_steps));
   return r;
+}
+
+GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
+  GenerationSession session(cfg);
+  const int64_t n = cfg.num_samples, f = 2 * motion::kFeatDim;
+  auto targets = session.read_targets(cfg.length);
+  torch::Tensor x_T;
+  if (!cfg.noise.empty()) {
+    x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
+  } else {
+    auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
+    x_T = lf::randn({n, cfg.length, f}, gen);
+  }
+  std::vector<std::string> texts(static_cast<size_t>(n), cfg.text);
+  return session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress);
 }
 
 namespace {

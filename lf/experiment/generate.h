@@ -12,6 +12,7 @@
 #include <torch/torch.h>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "lf/guidance/config.h"
 #include "lf/io/json.h"
 #include "lf/model/config.h"
+#include "lf/motion/normalizer.h"
 
 namespace lf::experiment {
 
@@ -72,6 +74,36 @@ struct GenerateResult {
 /// Progress callback: (step done, total steps).
 using ProgressFn = std::function<void(int64_t, int64_t)>;
 
+class InterGenPipeline;
+
+/// The network, tokenizer and statistics of a GenerateConfig, loaded once and reused for many
+/// generations (lf eval runs thousands). Uses the config's model / diffusion / guidance / assets.
+class GenerationSession {
+ public:
+  explicit GenerationSession(const GenerateConfig& cfg);
+  ~GenerationSession();
+  GenerationSession(const GenerationSession&) = delete;
+  GenerationSession& operator=(const GenerationSession&) = delete;
+
+  /// The config's trajectory files resampled to `length` (empty: text only).
+  std::vector<LeaderTarget> read_targets(int64_t length) const;
+  /// One batch: texts (N), x_T (N, T, 524) normalised initial noise, leader targets shared by all
+  /// N (T rows each; empty = text only). `seed` seeds the sampler's noise (DDPM / eta > 0) and,
+  /// as seed + 1, the guidance chain.
+  GenerateResult run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
+                     const std::vector<LeaderTarget>& targets, uint64_t seed, const ProgressFn& progress = nullptr);
+  const GenerateConfig& config() const { return cfg_; }
+
+ private:
+  GenerateConfig cfg_;
+  std::unique_ptr<InterGenPipeline> pipe_;
+  std::unique_ptr<motion::Normalizer> norm_;
+  std::vector<std::string> notes_;  ///< load-time notes (ignored asset paths), copied into every result
+  double seconds_load_ = 0;
+};
+
+/// GenerationSession(cfg).run(cfg.text x num_samples, noise from cfg.seed or cfg.noise, cfg's
+/// trajectory files, cfg.seed).
 GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress = nullptr);
 
 /// Writes the run folder (see the header comment). Files are staged in a temporary folder next

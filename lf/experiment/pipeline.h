@@ -2,6 +2,9 @@
 // lf::diffusion (the sampler) through a DenoiseFn with classifier-free guidance on a doubled
 // batch (cond rows, then all-zero cond rows, as the reference does), plus text encoding and
 // denormalisation. Guidance hooks (lf::diffusion::StepHook) are passed through unchanged.
+// A self-contained archive (lf train with `tokenizer: words`, docs/training.md) carries its own
+// word vocabulary and normalisation statistics in its meta; they are used instead of CLIP's BPE
+// file and the stats files (converted InterGen archives have neither and are unchanged).
 #pragma once
 
 #include <torch/torch.h>
@@ -13,12 +16,19 @@
 
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
+#include "lf/io/json.h"
 #include "lf/model/config.h"
 #include "lf/model/intergen.h"
 #include "lf/motion/normalizer.h"
 #include "lf/text/tokenizer.h"
+#include "lf/text/word_tokenizer.h"
 
 namespace lf::experiment {
+
+/// The kMetaTextVocab block of an archive: {"kind": "words", "vocab_size", "context_length", "words": [...]}.
+io::Json word_vocab_json(const text::WordTokenizer& tok, int64_t context_length);
+/// Inverse of word_vocab_json; lf::Error naming `source` when malformed.
+text::WordTokenizer word_vocab_from_json(const io::Json& j, const std::string& source);
 
 class InterGenPipeline {
  public:
@@ -28,9 +38,17 @@ class InterGenPipeline {
   /// path leaves the weights as initialised (tests only).
   InterGenPipeline(const model::ModelConfig& cfg, const std::string& checkpoint, torch::Device device);
 
-  /// Loads the CLIP BPE vocabulary (needed by encode_texts).
+  /// Loads the CLIP BPE vocabulary (needed by encode_texts). With an embedded word vocabulary
+  /// the file is not opened and the embedded one stays in use.
   void set_tokenizer(const std::string& bpe_gz_path);
-  bool has_tokenizer() const { return tokenizer_.has_value(); }
+  bool has_tokenizer() const { return tokenizer_.has_value() || words_.has_value(); }
+  /// The checkpoint carried its own word vocabulary / normalisation statistics.
+  bool has_embedded_vocab() const { return words_.has_value(); }
+  bool has_embedded_stats() const { return embedded_mean_.defined(); }
+  /// The embedded statistics (lf::Error when has_embedded_stats() is false).
+  motion::Normalizer embedded_normalizer() const;
+  /// Words of `text` outside the embedded vocabulary (empty with the CLIP tokenizer).
+  std::vector<std::string> unknown_words(const std::string& text) const;
 
   /// texts -> tokens (N, L) int64 (clip.tokenize, truncate=True).
   torch::Tensor tokenize(const std::vector<std::string>& texts) const;
@@ -54,6 +72,8 @@ class InterGenPipeline {
   model::InterGen net_{nullptr};
   torch::Device device_;
   std::optional<text::ClipTokenizer> tokenizer_;
+  std::optional<text::WordTokenizer> words_;
+  torch::Tensor embedded_mean_, embedded_std_;  // (262,) float32 when embedded
   int64_t context_length_;
 };
 

@@ -256,6 +256,13 @@ void run_model_cases(Runner& r, InterGenPipeline& pipe, const io::YamlDoc& y, co
 
 }  // namespace
 
+// verify_eval.cpp: the evaluator (InterCLIP) and metric cases.
+void run_eval_reference_cases(const fs::path& dir, const io::YamlDoc& y, const VerifyOptions& opt,
+                              const std::function<void(CaseResult)>& add,
+                              const std::function<std::string(const fs::path&, const fs::path&)>& convert);
+// verify_losses.cpp: the training-objective cases (loss_given_* / loss_network_*).
+void run_loss_cases(const fs::path& dir, model::InterGen* net, const std::function<void(CaseResult)>& add);
+
 std::string format_case(const CaseResult& c) {
   return fmt::format("{:<24} max_abs {:<11.3e} max_rel {:<11.3e} tol {:<9.1e} {}{}", c.name, c.max_abs,
                      c.max_rel, c.tol, c.passed ? "PASS" : "FAIL", c.note.empty() ? "" : "  " + c.note);
@@ -286,11 +293,14 @@ std::vector<CaseResult> verify_reference(const std::string& dir_s, const VerifyO
     InterGenPipeline pipe(model_config(y), converted, torch::kCPU);
     if (!vocab.empty()) pipe.set_tokenizer(vocab);
     run_model_cases(r, pipe, y, d, dir);
+    run_loss_cases(dir, &pipe.net(), [&](CaseResult c) { r.add(std::move(c)); });
     if (opt.work_dir.empty()) {
       std::error_code ec;
       fs::remove_all(work, ec);
     }
   }
+  run_eval_reference_cases(dir, y, opt, [&](CaseResult c) { r.add(std::move(c)); },
+                           [&](const fs::path& ck, const fs::path& w) { return convert_checkpoint(ck, opt, w); });
   return r.results;
 }
 

@@ -9,3 +9,6 @@ if(LF_HAVE_UTF8PROC)
   # Without utf8proc the tokenizer is exact for ASCII prompts only (docs/text.md).
   target_compile_definitions(lf_cli_tests PRIVATE LF_HAVE_UTF8PROC=1)
 endif()
+if(TARGET lf_opencv)
+  target_compile_definitions(lf_cli_tests PRIVATE LF_HAVE_OPENCV=1)
+endif()

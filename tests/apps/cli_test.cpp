@@ -11,6 +11,7 @@
 #include <fstream>
 #include <regex>
 
+#include "lf/io/bvh.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
 #include "tests/support/testing.h"
@@ -201,6 +202,71 @@ TEST(Cli, BadTrajectoryInputsAreOneClearError) {
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.extra << "\n" << r.out;
     EXPECT_FALSE(fs::exists(out)) << c.extra;
   }
+}
+
+TEST(Cli, AblateRunsEveryCellResumesAndRejectsAnotherGrid) {
+  lf::test::TempDir tmp;
+  const std::string cfg = tmp.file("a.yaml"), out = tmp.file("abl");
+  auto write_cfg = [&](const std::string& seeds) {
+    std::ofstream(cfg) << "base: " << source_path("configs/generate/tiny.yaml") << "\nset:\n"
+                       << "  - assets.checkpoint=" << converted_tiny() << "\n"
+                       << "  - trajectory=[" << source_path("configs/trajectories/circle_r1.csv") << "]\n"
+                       << "  - length=24\n  - diffusion.strategy=ddim10\n"
+                       << "variants:\n  - \"off: guidance.pace.enabled=false; guidance.adapter.enabled=false\"\n"
+                       << "  - \"on:\"\nseeds: " << seeds << "\n";
+  };
+  write_cfg("[4]");
+  RunResult r = run("ablate --config " + cfg + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 cells (0 resumed)"), std::string::npos) << r.out;
+  auto res = lf::io::read_json(out + "/results.json");
+  ASSERT_EQ(res.at("cells").as_array().size(), 2u);
+  const double off = res.at("cells")[0].at("values").at("avg_err_m")[0].as_number();
+  const double on = res.at("cells")[1].at("values").at("avg_err_m")[0].as_number();
+  EXPECT_LE(on * 10, off) << on << " vs " << off;
+  // The cell's run folder is a normal lf generate folder with the seed and overrides applied.
+  auto rep = lf::io::read_json(out + "/cells/c01/seed_4/report.json");
+  EXPECT_EQ(rep.at("seed").as_int(), 4);
+  EXPECT_NEAR(rep.at("metrics").at("avg_err_m").as_number(), on, 1e-12);
+  EXPECT_TRUE(fs::exists(out + "/results.md") && fs::exists(out + "/results.csv"));
+  // Resuming reuses both cells; a different seed list in the same folder is refused.
+  RunResult again = run("ablate --config " + cfg + " --out " + out);
+  EXPECT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("2 cells (2 resumed)"), std::string::npos) << again.out;
+  write_cfg("[4, 5]");
+  RunResult other = run("ablate --config " + cfg + " --out " + out);
+  EXPECT_EQ(other.code, 2) << other.out;
+  EXPECT_NE(other.out.find("results of a different ablation"), std::string::npos) << other.out;
+  // A bad override in any cell stops the run before anything is written.
+  std::ofstream(tmp.file("bad.yaml")) << "base: " << source_path("configs/generate/tiny.yaml")
+                                      << "\ngrid: [\"guidance.pace.mode = root | sideways\"]\n";
+  RunResult bad = run("ablate --config " + tmp.file("bad.yaml") + " --out " + tmp.file("never"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("ablation cell c01 (guidance.pace.mode=sideways)"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(tmp.file("never")));
+}
+
+TEST(Cli, RenderAndExportAGuidedGeneration) {
+  lf::test::TempDir tmp;
+  const std::string gen = tmp.file("gen");
+  ASSERT_EQ(run(tiny_generate("--set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv"), gen)).code, 0);
+  RunResult ex = run("export " + gen + " --format bvh,json --out " + tmp.file("ex"));
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  // The BVH reads back with lf's reader: 30 frames at 30 fps, 22 joints + end sites per person.
+  auto bvh = lf::io::read_bvh(tmp.file("ex/person1.bvh"));
+  EXPECT_EQ(bvh.frames, 30);
+  EXPECT_NEAR(bvh.frame_time, 1.0 / 30, 1e-6);
+  auto js = lf::io::read_json(tmp.file("ex/joints.json"));
+  EXPECT_EQ(js.at("joints").as_array().size(), 2u);
+  EXPECT_EQ(js.at("joints")[0].as_array().size(), 30u);
+  EXPECT_EQ(run("export " + gen + " --format fbx --out " + tmp.file("never")).code, 2);
+  EXPECT_FALSE(fs::exists(tmp.file("never")));
+#ifdef LF_HAVE_OPENCV
+  RunResult r = run("render " + gen + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(fs::file_size(gen + "/render.mp4"), 1000u);
+  EXPECT_GT(fs::file_size(gen + "/contact_sheet.png"), 1000u);
+#endif
 }
 
 TEST(Cli, BadInputsGiveOneClearLineExitTwoAndNoOutput) {

@@ -1,1 +1,8 @@
 lf_add_test(lf_experiment_tests SOURCES metrics_test.cpp DEPS lf::experiment LABELS data)
+lf_add_test(lf_ablate_tests SOURCES ablate_test.cpp DEPS lf::experiment LABELS unit)
+lf_add_test(lf_evaluate_tests SOURCES evaluate_test.cpp DEPS lf::experiment LABELS golden
+            FIXTURES "golden_tiny;golden_evaluator")
+target_compile_definitions(lf_evaluate_tests PRIVATE
+  LF_GOLDEN_TINY_ARCHIVE="${CMAKE_BINARY_DIR}/golden/intergen-tiny.pt"
+  LF_GOLDEN_EVALUATOR_ARCHIVE="${CMAKE_BINARY_DIR}/golden/evaluator-tiny.pt")
+lf_add_test(lf_builtin_model_tests SOURCES builtin_model_test.cpp DEPS lf::experiment LABELS unit)

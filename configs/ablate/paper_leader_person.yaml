@@ -1,0 +1,10 @@
+# Paper Table 2 with the full protocol: the ground-truth trajectory given to person 1, person 2 or both.
+kind: eval
+method: guided
+base: configs/eval/interhuman.yaml
+set:
+  - protocol.methods=[guided]
+  - protocol.replications=5
+grid:
+  - "generate.guidance.pace.leader = 1 | 2 | both"
+metrics: [fid, r_precision_top1, r_precision_top3, mm_dist, diversity, avg_err_m, loc_err_20cm, penetration_ratio]

@@ -1,0 +1,13 @@
+# Paper Table 3 with the full protocol: Pace Controller / adapter on and off, with the time per sample.
+kind: eval
+method: guided
+base: configs/eval/interhuman.yaml
+set:
+  - protocol.methods=[guided]
+  - protocol.replications=5
+variants:
+  - "none: generate.guidance.pace.enabled=false; generate.guidance.adapter.enabled=false"
+  - "pace: generate.guidance.adapter.enabled=false"
+  - "adapter: generate.guidance.pace.enabled=false"
+  - "pace + adapter:"
+metrics: [fid, r_precision_top1, mm_dist, avg_err_m, loc_err_20cm, penetration_ratio, max_penetration_m, sample_s]

@@ -1,0 +1,103 @@
+// tests/experiment/ablate_test.cpp — grid expansion, override parsing, metric extraction and the
+// result tables of lf ablate (lf/experiment/ablate.h, tables.h). Running cells end to end is in
+// tests/apps/cli_test.cpp.
+#include <gtest/gtest.h>
+
+#include "lf/core/error.h"
+#include "lf/experiment/ablate.h"
+#include "lf/experiment/tables.h"
+#include "lf/io/json.h"
+
+namespace lf::experiment {
+namespace {
+
+TEST(Ablate, AxesAndVariantsExpandToTheirProductInOrder) {
+  AblateConfig c;
+  c.base = "x.yaml";
+  c.grid = {"guidance.pace.window = [0.8, 0.2] | [0.7, 0.3] | [0.6, 0.4]", " guidance.pace.mode=root|rigid "};
+  c.variants = {"off: guidance.pace.enabled=false; guidance.adapter.enabled=false", "on:"};
+  c.validate();
+  auto cells = expand_cells(c);
+  ASSERT_EQ(cells.size(), 12u);  // 2 variants x 3 x 2
+  EXPECT_EQ(cells[0].id, "c00");
+  EXPECT_EQ(cells[11].id, "c11");
+  EXPECT_EQ(cells[0].overrides, (std::vector<std::string>{"guidance.pace.enabled=false", "guidance.adapter.enabled=false",
+                                                          "guidance.pace.window=[0.8, 0.2]", "guidance.pace.mode=root"}));
+  EXPECT_EQ(cells[1].axis_values, (std::vector<std::string>{"[0.8, 0.2]", "rigid"}));  // last axis fastest
+  EXPECT_EQ(cells[2].axis_values, (std::vector<std::string>{"[0.7, 0.3]", "root"}));
+  EXPECT_EQ(cells[6].variant, "on");
+  EXPECT_EQ(cells[6].overrides, (std::vector<std::string>{"guidance.pace.window=[0.8, 0.2]", "guidance.pace.mode=root"}));
+  EXPECT_EQ(cells[7].label, "on, guidance.pace.window=[0.8, 0.2], guidance.pace.mode=rigid");
+  // No grid and no variants: one base cell.
+  AblateConfig one;
+  one.base = "x.yaml";
+  auto base = expand_cells(one);
+  ASSERT_EQ(base.size(), 1u);
+  EXPECT_EQ(base[0].label, "base");
+  EXPECT_TRUE(base[0].overrides.empty());
+}
+
+TEST(Ablate, MalformedEntriesAreClearErrors) {
+  EXPECT_THROW(parse_axis("guidance.pace.mode root"), Error);  // no '='
+  EXPECT_THROW(parse_axis(" = a | b"), Error);                // no key
+  EXPECT_THROW(parse_axis("k = a || b"), Error);              // empty value
+  AblateConfig c;
+  c.base = "x.yaml";
+  c.grid = {"k = 1 | 2", "k = 3"};
+  EXPECT_THROW(c.validate(), Error);  // key twice
+  c.grid = {"k = 1 | 2"};
+  c.plot_axis = "other";
+  EXPECT_THROW(c.validate(), Error);  // plot axis not in the grid
+  c.plot_axis = "k";
+  c.variants = {"no label separator"};
+  EXPECT_THROW(c.validate(), Error);
+  c.variants = {"a: x=1", "a: x=2"};
+  EXPECT_THROW(c.validate(), Error);  // duplicate label
+  c.variants = {"a: x=1"};
+  c.seeds = {};
+  EXPECT_THROW(c.validate(), Error);
+  AblateConfig nobase;
+  EXPECT_THROW(nobase.validate(), Error);
+}
+
+TEST(Ablate, MetricValuesPerSampleAndPersonMeans) {
+  io::Json m = io::Json::object();
+  m.set("avg_err_m", 0.5);
+  m.set("foot_skating_ratio", io::Json::array_of(std::vector<double>{0.2, 0.4}));
+  m.set("leaders", io::Json::array());
+  auto v = metric_values(m, 3.0, 1);
+  EXPECT_EQ(v.at("avg_err_m"), (std::vector<double>{0.5}));
+  EXPECT_NEAR(v.at("foot_skating_ratio")[0], 0.3, 1e-12);
+  EXPECT_EQ(v.at("sample_s"), (std::vector<double>{3.0}));
+  EXPECT_EQ(v.count("leaders"), 0u);
+  // Several samples: each sample is a replication; time split evenly.
+  io::Json two = io::Json::object();
+  io::Json a = io::Json::object(), b = io::Json::object();
+  a.set("avg_err_m", 0.1);
+  b.set("avg_err_m", 0.3);
+  two.set("avg_err_m", 0.2);
+  two.set("per_sample", io::Json::array({a, b}));
+  auto w = metric_values(two, 4.0, 2);
+  EXPECT_EQ(w.at("avg_err_m"), (std::vector<double>{0.1, 0.3}));
+  EXPECT_EQ(w.at("sample_s"), (std::vector<double>{2.0, 2.0}));
+}
+
+TEST(Tables, IntervalFormat) {
+  eval::Interval m;
+  m.mean = 2.5;
+  m.half_width = 1.0957;
+  EXPECT_EQ(format_interval(m, 3), "2.500 ± 1.096");
+}
+
+TEST(Tables, CsvQuotingAndMarkdownEscaping) {
+  Table t;
+  t.columns = {"cell", "label"};
+  t.add_row({"c00", "a, \"b\""});
+  t.add_row({"c01", "x|y"});
+  EXPECT_EQ(t.to_csv(), "cell,label\nc00,\"a, \"\"b\"\"\"\nc01,x|y\n");
+  EXPECT_EQ(t.to_markdown(), "| cell | label |\n|---|---|\n| c00 | a, \"b\" |\n| c01 | x\\|y |\n");
+  EXPECT_THROW(t.add_row({"too", "many", "cells"}), InternalError);
+}
+
+}  // namespace
+}  // namespace lf::experiment
