@@ -45,9 +45,6 @@ Args parse(int argc, char** argv, int first, const std::string& command, const s
 std::string help_text(const std::string& command, const std::string& usage, const std::string& about,
                       const std::vector<Flag>& flags, Config* cfg);
 
-/// "a,b,c" -> {"a", "b", "c"} (empty items are kept, so the caller's validation can name them).
-std::vector<std::string> split_list(const std::string& s, char sep = ',');
-
 /// Flags every command accepts (config, set, help, quiet, log-level).
 std::vector<Flag> common_flags(bool with_config);
 

@@ -5,6 +5,7 @@
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/data/bvh_export.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
@@ -32,7 +33,7 @@ int cmd_export(int argc, char** argv) {
     return kExitOk;
   }
   LF_CHECK(!a.positional.empty(), "lf export: expected a generation folder or a joints .npy file (see lf export --help)");
-  const auto formats = split_list(a.get("format", "bvh"));
+  const auto formats = split(a.get("format", "bvh"), ",");
   for (const auto& f : formats)
     LF_CHECK(f == "bvh" || f == "json" || f == "npy", "lf export: --format '{}', expected bvh, json or npy", f);
   data::BvhExportOptions opt;

@@ -6,6 +6,7 @@
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
 #include "lf/core/progress.h"
+#include "lf/core/strings.h"
 #include "lf/experiment/generate.h"
 #include "lf/io/yaml_config.h"
 
@@ -36,7 +37,7 @@ int cmd_generate(int argc, char** argv) {
   if (a.has("seed")) sets.push_back("seed=" + a.get("seed"));
   if (a.has("leader")) sets.push_back("guidance.pace.leader=" + a.get("leader"));
   io::apply_overrides(cfg, sets);
-  if (a.has("trajectory")) cfg.trajectory = split_list(a.get("trajectory"));
+  if (a.has("trajectory")) cfg.trajectory = split(a.get("trajectory"), ",", /*trim_items=*/false);
   // A prompt is free text: set verbatim, not through YAML scalar parsing (it may contain ': ' or '#').
   if (a.has("text")) cfg.text = a.get("text");
   std::string out = a.get("out", "out/generate");

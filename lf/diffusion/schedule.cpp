@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 
 namespace lf::diffusion {
 namespace {
@@ -30,13 +31,6 @@ std::vector<double> to_vector(const torch::Tensor& t) {
 double cosine_alpha_bar(double t) {
   double c = std::cos((t + kCosineOffset) / (1.0 + kCosineOffset) * kPi / 2.0);
   return c * c;  // Python's `** 2` (pow(c, 2.0) is exact-rounded like c*c)
-}
-
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
 }
 
 /// Python int() of a decimal section count: optional spaces and '+', digits only.

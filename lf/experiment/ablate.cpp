@@ -9,6 +9,7 @@
 #include <set>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/core/timer.h"
 #include "lf/experiment/evaluate.h"
 #include "lf/experiment/generate.h"
@@ -20,23 +21,6 @@ namespace fs = std::filesystem;
 
 namespace lf::experiment {
 namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  for (;;) {
-    size_t p = s.find(sep, start);
-    out.push_back(trim(s.substr(start, p == std::string::npos ? std::string::npos : p - start)));
-    if (p == std::string::npos) return out;
-    start = p + 1;
-  }
-}
 
 bool parse_number(const std::string& s, double* out) {
   char* end = nullptr;
@@ -209,7 +193,7 @@ GridAxis parse_axis(const std::string& entry) {
   GridAxis a;
   a.key = trim(entry.substr(0, eq));
   LF_CHECK(!a.key.empty(), "grid: got '{}', expected a key before '='", entry);
-  a.values = split(entry.substr(eq + 1), '|');
+  a.values = split(entry.substr(eq + 1), "|");
   for (const auto& v : a.values)
     LF_CHECK(!v.empty(), "grid: '{}': got an empty value, expected values separated by '|'", entry);
   return a;
@@ -223,7 +207,7 @@ std::vector<AblateCell> expand_cells(const AblateConfig& cfg) {
     const auto p = v.find(':');
     LF_CHECK(p != std::string::npos, "variants: got '{}', expected \"label: key=value; key=value\"", v);
     std::vector<std::string> ov;
-    for (const auto& o : split(v.substr(p + 1), ';'))
+    for (const auto& o : split(v.substr(p + 1), ";"))
       if (!o.empty()) ov.push_back(o);
     variants.push_back({trim(v.substr(0, p)), ov});
   }

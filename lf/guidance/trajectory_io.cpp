@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/guidance/trajectory_detail.h"
 #include "lf/io/atomic_file.h"
@@ -22,25 +23,6 @@ namespace {
 
 const char* const kCsvColumns = "frame, t (or time), x, y, z, mask, mask_x, mask_y, mask_z";
 const char* const kJsonKeys = "type, fps, points, times, speed, mask";
-
-std::string trim(const std::string& s) {
-  size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    const size_t comma = line.find(',', start);
-    out.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos
-                                                                      : comma - start)));
-    if (comma == std::string::npos) return out;
-    start = comma + 1;
-  }
-}
 
 torch::Tensor to_tensor(const std::vector<std::vector<double>>& rows, int64_t width) {
   auto t = torch::empty({static_cast<int64_t>(rows.size()), width}, torch::kFloat64);
@@ -65,7 +47,7 @@ Trajectory read_csv(const std::string& path, int64_t frames, double fps) {
   }
   LF_CHECK(!lines.empty(), "{}: empty file (expected a header row such as 'x,z' naming columns {})",
            path, kCsvColumns);
-  const std::vector<std::string> header = split(lines[0].second);
+  const std::vector<std::string> header = split(lines[0].second, ",");
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) {
     std::string name = header[i];
@@ -101,7 +83,7 @@ Trajectory read_csv(const std::string& path, int64_t frames, double fps) {
   std::vector<double> key;  // frame or t values
   for (size_t r = 1; r < lines.size(); ++r) {
     const auto& [no, line] = lines[r];
-    const std::vector<std::string> cells = split(line);
+    const std::vector<std::string> cells = split(line, ",");
     LF_CHECK(cells.size() == header.size(), "{}:{}: expected {} comma-separated values ({}), got {}",
              path, no, header.size(), lines[0].second, cells.size());
     auto num = [&](const char* name) {

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/core/random.h"
 #include "lf/data/bvh_to_smpl.h"
 #include "lf/io/bvh.h"
@@ -24,23 +25,6 @@ constexpr const char* kCaptionSep = "|";
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string trim(const std::string& s) {
-  size_t b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, const std::string& sep) {
-  std::vector<std::string> out;
-  size_t start = 0;
-  while (true) {
-    size_t p = s.find(sep, start);
-    out.push_back(trim(s.substr(start, p == std::string::npos ? std::string::npos : p - start)));
-    if (p == std::string::npos) break;
-    start = p + sep.size();
-  }
-  return out;
 }
 
 /// (T, 22, 3) Y-up metres from an .npy joint array.

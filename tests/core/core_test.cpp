@@ -5,9 +5,20 @@
 #include "lf/core/log.h"
 #include "lf/core/progress.h"
 #include "lf/core/random.h"
+#include "lf/core/strings.h"
 #include "tests/support/testing.h"
 
 namespace {
+
+TEST(Strings, TrimAndSplitKeepEmptyItems) {
+  EXPECT_EQ(lf::trim(" \t a b \r\n"), "a b");
+  EXPECT_EQ(lf::trim("   "), "");
+  EXPECT_EQ(lf::split("a, b,,c ", ","), (std::vector<std::string>{"a", "b", "", "c"}));
+  EXPECT_EQ(lf::split(" a | b ", "|", /*trim_items=*/false), (std::vector<std::string>{" a ", " b "}));
+  EXPECT_EQ(lf::split("x++y", "++"), (std::vector<std::string>{"x", "y"}));
+  EXPECT_EQ(lf::split("", ","), (std::vector<std::string>{""}));
+  EXPECT_THROW(lf::split("a", ""), lf::InternalError);
+}
 
 TEST(Error, CheckThrowsUserErrorWithFormattedMessage) {
   try {
