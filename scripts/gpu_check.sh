@@ -13,9 +13,12 @@ echo "== machine: $(nproc) cores; $("$LF_PYTHON" -c 'import torch;print("torch",
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
   -DLF_PYTHON="$LF_PYTHON" -DLF_WARNINGS_AS_ERRORS=OFF > "$OUT/configure.log" 2>&1 || { tail -40 "$OUT/configure.log"; exit 1; }
 grep -E "^-- lf:" "$OUT/configure.log"
+T0=$SECONDS
 cmake --build "$B" -j"$(nproc)" > "$OUT/build.log" 2>&1 || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
-echo "== build ok; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
-ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
+echo "== build ok in $((SECONDS - T0)) s; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
+T0=$SECONDS
+timeout "${LF_CTEST_BUDGET_S:-1200}" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
+echo "== ctest took $((SECONDS - T0)) s"
 grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
 "$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | tail -3
 "$LF_PYTHON" scripts/convert_intergen.py "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" "$B/tiny.pt" > /dev/null
