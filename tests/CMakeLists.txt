@@ -2,7 +2,7 @@
 # lf_testing. Labels: unit (fast, no files), golden (reads ../shared goldens), data (reads real
 # mocap in ../shared/data), slow. Run everything with: ctest --test-dir build
 add_library(lf_testing STATIC support/testing.cpp)
-target_link_libraries(lf_testing PUBLIC lf::core GTest::gtest GTest::gtest_main)
+target_link_libraries(lf_testing PUBLIC lf::core lf::io GTest::gtest GTest::gtest_main)
 lf_target_defaults(lf_testing)
 target_compile_definitions(lf_testing PUBLIC LF_SHARED_DIR="${LF_SHARED_DIR}"
                                              LF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

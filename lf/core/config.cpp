@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 
 namespace lf {
 namespace {
@@ -12,12 +13,6 @@ namespace {
 std::string num(double v) {
   if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) return fmt::format("{}", (int64_t)v);
   return fmt::format("{}", v);
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string out;
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
 }
 
 std::string range_str(const Range& r) {

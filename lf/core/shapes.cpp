@@ -29,4 +29,13 @@ std::string version_string() {
                      torch::cuda::is_available() ? "cuda" : "cpu");
 }
 
+std::string shape_of(const torch::Tensor& t) {
+  return t.defined() ? detail::shape_str(t.sizes().vec()) : std::string("an undefined tensor");
+}
+
+void check_last_dim(const torch::Tensor& x, int64_t n, const char* what) {
+  LF_CHECK(x.defined() && x.dim() >= 1 && x.size(-1) == n, "{}: expected a tensor (..., {}), got {}", what, n,
+           shape_of(x));
+}
+
 }  // namespace lf

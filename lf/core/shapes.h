@@ -12,6 +12,13 @@ namespace lf {
 /// Parses "cpu", "cuda", "cuda:1"; throws lf::Error naming `where` on a bad or unavailable device.
 torch::Device parse_device(const std::string& name, const std::string& where);
 
+/// "(2, 3)" for a defined tensor, "an undefined tensor" otherwise (for error messages).
+std::string shape_of(const torch::Tensor& t);
+
+/// Throws lf::Error "<what>: expected a tensor (..., n), got <shape>" unless x is defined, has at
+/// least one dimension and its last one is n.
+void check_last_dim(const torch::Tensor& x, int64_t n, const char* what);
+
 /// "lf <version> (libtorch <x.y.z>, <cpu|cuda>)".
 std::string version_string();
 

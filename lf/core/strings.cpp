@@ -1,4 +1,4 @@
-// lf/core/strings.cpp — trim and split.
+// lf/core/strings.cpp — trim, split and join.
 #include "lf/core/strings.h"
 
 #include <cctype>
@@ -25,6 +25,12 @@ std::vector<std::string> split(const std::string& s, const std::string& sep, boo
     if (p == std::string::npos) return out;
     start = p + sep.size();
   }
+}
+
+std::string join(const std::vector<std::string>& v, const std::string& sep) {
+  std::string out;
+  for (size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
+  return out;
 }
 
 }  // namespace lf

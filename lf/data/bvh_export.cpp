@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/io/atomic_file.h"
 #include "lf/motion/skeleton.h"
@@ -13,7 +14,6 @@ namespace {
 
 using motion::kNumJoints;
 using motion::kParents;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = 1e-9;
 constexpr int kKabschIters = 4;       ///< alternations of (offsets <- mean, frames <- Kabsch)
 constexpr double kEndSiteFraction = 0.5;  ///< End Site = this fraction of the leaf joint's own offset

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/core/strings.h"
 
@@ -12,7 +13,6 @@ namespace {
 
 constexpr double kMaxBeta = 0.999;            // betas_for_alpha_bar's max_beta
 constexpr double kCosineOffset = 0.008;       // the "s" of improved DDPM's cosine schedule
-constexpr double kPi = 3.141592653589793;     // == Python math.pi
 constexpr double kLinearReference = 1000.0;   // linear schedule: scale = 1000 / N
 constexpr double kLinearStart = 0.0001;
 constexpr double kLinearEnd = 0.02;

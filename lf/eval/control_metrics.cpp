@@ -5,16 +5,13 @@
 #include <vector>
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::eval {
 namespace {
 
 /// Shape for error messages ("undefined" for an undefined tensor).
-std::string shape_of(const torch::Tensor& t) {
-  return t.defined() ? lf::detail::shape_str(t.sizes().vec()) : std::string("undefined");
-}
-
 void check_motion(const torch::Tensor& joints, const char* what, int64_t min_frames) {
   LF_CHECK(joints.defined() && joints.dim() == 3 && joints.size(1) == lf::motion::kNumJoints && joints.size(2) == 3,
            "{}: got joints of shape {}, expected (T, {}, 3)", what,

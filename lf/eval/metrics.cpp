@@ -7,15 +7,12 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 
 namespace lf::eval {
 namespace {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
-std::string shape_of(const torch::Tensor& t) {
-  return t.defined() ? lf::detail::shape_str(t.sizes().vec()) : "undefined";
-}
 
 /// CPU copy of an embedding tensor with `dims` dimensions, floating and finite.
 torch::Tensor checked_emb(const torch::Tensor& e, int64_t dims, const char* what) {

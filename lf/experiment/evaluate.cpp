@@ -80,7 +80,7 @@ const std::vector<std::string>& eval_metric_names() {
 
 namespace {
 
-constexpr int64_t kPersons = 2;
+using lf::motion::kPersons;
 
 uint64_t mix(uint64_t a, uint64_t b) {  // splitmix64 of a combined with b
   uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E5Bull;

@@ -4,13 +4,14 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/motion/features.h"
 #include "lf/eval/control_metrics.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::experiment {
 namespace {
 
-constexpr int64_t kPersons = 2;
+using lf::motion::kPersons;
 
 io::Json errors_json(const eval::TrajectoryErrors& e) {
   io::Json j = io::Json::object();

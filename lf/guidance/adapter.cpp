@@ -14,7 +14,7 @@ namespace lf::guidance {
 namespace {
 
 using lf::motion::kFeatDim;
-constexpr int64_t kCoords = 3;
+using lf::motion::kCoords;
 constexpr double kMinHorizontal = 1e-6;  // below this the leader→follower direction is undefined (m)
 
 }  // namespace

@@ -4,15 +4,12 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 
 namespace lf::guidance {
 namespace {
 
 /// Shape for error messages ("undefined" for an undefined tensor).
-std::string shape_of(const torch::Tensor& t) {
-  return t.defined() ? lf::detail::shape_str(t.sizes().vec()) : std::string("undefined");
-}
-
 /// Squared-length threshold (m²) below which a segment is treated as a point.
 constexpr double kDegenerateLen2 = 1e-12;
 /// |d1×d2|² <= kParallelRel · |d1|²|d2|² counts as parallel (then s = 0, Ericson's choice).

@@ -4,15 +4,12 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 
 namespace lf::guidance {
 namespace {
 
 /// Shape for error messages ("undefined" for an undefined tensor).
-std::string shape_of(const torch::Tensor& t) {
-  return t.defined() ? lf::detail::shape_str(t.sizes().vec()) : std::string("undefined");
-}
-
 /// Added under the square root of a norm so its gradient stays finite at 0.
 constexpr double kNormEps = 1e-12;
 

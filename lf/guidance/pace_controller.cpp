@@ -14,8 +14,8 @@ namespace {
 
 using lf::motion::kFeatDim;
 constexpr int64_t kJoints = lf::motion::kNumJoints;
-constexpr int64_t kCoords = 3;
-constexpr int64_t kPersons = 2;
+using lf::motion::kCoords;
+using lf::motion::kPersons;
 
 /// person p's (B, T, 262) slice of a (B, T, 524) tensor (a view).
 torch::Tensor person(const torch::Tensor& x, int64_t p) { return x.narrow(-1, p * kFeatDim, kFeatDim); }

@@ -78,9 +78,9 @@ bool parse_int(const std::string& tok, int64_t& out) {
   return true;
 }
 
-class Parser {
+class BvhParser {
  public:
-  Parser(const std::string& text, std::string name) : name_(std::move(name)) {
+  BvhParser(const std::string& text, std::string name) : name_(std::move(name)) {
     raw_ = split_lines(text);
     for (size_t i = 0; i < raw_.size(); ++i) {
       Line l;
@@ -333,7 +333,7 @@ std::string Bvh::joint_names() const {
   return s;
 }
 
-Bvh parse_bvh(const std::string& text, const std::string& name) { return Parser(text, name).parse(); }
+Bvh parse_bvh(const std::string& text, const std::string& name) { return BvhParser(text, name).parse(); }
 
 Bvh read_bvh(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

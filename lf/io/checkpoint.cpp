@@ -8,6 +8,8 @@
 #include <unordered_map>
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
+#include "lf/core/strings.h"
 
 namespace fs = std::filesystem;
 
@@ -17,18 +19,6 @@ namespace {
 constexpr const char* kTensorsAttr = "tensors";
 constexpr const char* kMetaAttr = "meta";
 constexpr const char* kArchiveClass = "__torch__.lf.TensorArchive";
-
-std::string shape_of(const torch::Tensor& t) {
-  std::string s = "(";
-  for (int64_t i = 0; i < t.dim(); ++i) s += (i ? ", " : "") + std::to_string(t.size(i));
-  return s + ")";
-}
-
-std::string join(const std::vector<std::string>& v) {
-  std::string out;
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + v[i];
-  return out;
-}
 
 torch::jit::Module load_archive_module(const std::string& path) {
   LF_CHECK(fs::is_regular_file(path), "{}: no such tensor archive (convert a checkpoint with "

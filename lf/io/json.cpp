@@ -60,9 +60,9 @@ void append_utf8(std::string& out, uint32_t cp) {
   }
 }
 
-class Parser {
+class JsonParser {
  public:
-  Parser(const std::string& t, const std::string& src) : t_(t), src_(src) {}
+  JsonParser(const std::string& t, const std::string& src) : t_(t), src_(src) {}
   Json parse() {
     Json v = value();
     ws();
@@ -340,7 +340,7 @@ std::string Json::dump(int indent) const {
   return out;
 }
 
-Json parse_json(const std::string& text, const std::string& source) { return Parser(text, source).parse(); }
+Json parse_json(const std::string& text, const std::string& source) { return JsonParser(text, source).parse(); }
 
 Json read_json(const std::string& path) { return parse_json(read_file(path), path); }
 

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/io/atomic_file.h"
 
 namespace lf::io {
@@ -19,12 +20,6 @@ namespace {
 constexpr const char* kQuotedTag = "!";  // yaml-cpp's tag for a quoted scalar (plain ones get "?")
 constexpr size_t kMaxSuggestDistance = 2;
 constexpr int kCommentColumn = 40;  // trailing help comments line up here in to_yaml
-
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string out;
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
 
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);

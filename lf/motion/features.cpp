@@ -2,15 +2,11 @@
 #include "lf/motion/features.h"
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::motion {
 namespace {
-
-void check_last(const torch::Tensor& x, int64_t dim, const char* what) {
-  LF_CHECK(x.defined() && x.dim() >= 1 && x.size(-1) == dim, "{}: expected a tensor (..., {}), got {}", what,
-           dim, x.defined() ? detail::shape_str(x.sizes().vec()) : std::string("an undefined tensor"));
-}
 
 std::vector<int64_t> with_tail(const torch::Tensor& x, std::initializer_list<int64_t> tail) {
   std::vector<int64_t> shape(x.sizes().begin(), x.sizes().end() - 1);
@@ -23,22 +19,22 @@ std::vector<int64_t> with_tail(const torch::Tensor& x, std::initializer_list<int
 torch::Tensor slice(const torch::Tensor& x, Slice s) { return x.slice(-1, s.begin, s.end); }
 
 torch::Tensor positions(const torch::Tensor& feat) {
-  check_last(feat, kFeatDim, "positions");
+  check_last_dim(feat, kFeatDim, "positions");
   return slice(feat, kPos).reshape(with_tail(feat, {kNumJoints, 3}));
 }
 
 torch::Tensor velocities(const torch::Tensor& feat) {
-  check_last(feat, kFeatDim, "velocities");
+  check_last_dim(feat, kFeatDim, "velocities");
   return slice(feat, kVel).reshape(with_tail(feat, {kNumJoints, 3}));
 }
 
 torch::Tensor rotations6d(const torch::Tensor& feat) {
-  check_last(feat, kFeatDim, "rotations6d");
+  check_last_dim(feat, kFeatDim, "rotations6d");
   return slice(feat, kRot).reshape(with_tail(feat, {kNumRotJoints, 6}));
 }
 
 torch::Tensor contacts(const torch::Tensor& feat) {
-  check_last(feat, kFeatDim, "contacts");
+  check_last_dim(feat, kFeatDim, "contacts");
   return slice(feat, kContact);
 }
 
@@ -61,7 +57,7 @@ torch::Tensor make_features(const torch::Tensor& pos, const torch::Tensor& vel, 
 }
 
 torch::Tensor split_pair(const torch::Tensor& pair) {
-  check_last(pair, kPairDim, "split_pair");
+  check_last_dim(pair, kPairDim, "split_pair");
   return pair.reshape(with_tail(pair, {2, kFeatDim}));
 }
 
@@ -72,7 +68,7 @@ torch::Tensor join_pair(const torch::Tensor& persons) {
 }
 
 torch::Tensor join_pair(const torch::Tensor& a, const torch::Tensor& b) {
-  check_last(a, kFeatDim, "join_pair (person a)");
+  check_last_dim(a, kFeatDim, "join_pair (person a)");
   LF_CHECK(b.sizes() == a.sizes(), "join_pair: person b must be {}, got {}", detail::shape_str(a.sizes().vec()),
            detail::shape_str(b.sizes().vec()));
   return torch::cat({a, b}, -1);

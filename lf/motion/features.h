@@ -20,6 +20,8 @@ struct Slice {
   constexpr int64_t size() const { return end - begin; }
 };
 
+constexpr int64_t kCoords = 3;  ///< x, y, z of a position or velocity
+constexpr int64_t kPersons = 2;  ///< the P axis: two people per interaction
 constexpr int64_t kFeatDim = 262;
 constexpr int64_t kPairDim = 2 * kFeatDim;
 constexpr Slice kPos{0, 66};

@@ -2,16 +2,13 @@
 #include "lf/motion/preprocess.h"
 
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 #include "lf/motion/features.h"
 #include "lf/motion/rotation.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::motion {
 namespace {
-
-std::string shape_of(const torch::Tensor& t) {
-  return t.defined() ? detail::shape_str(t.sizes().vec()) : std::string("an undefined tensor");
-}
 
 /// (T, 22, 3) positions -> (T-1, 2) float32 contacts of the two joints `fid`.
 torch::Tensor foot_contacts(const torch::Tensor& p, const std::array<int, 2>& fid, double feet_thre) {

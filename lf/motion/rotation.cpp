@@ -3,19 +3,15 @@
 
 #include <cmath>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
+#include "lf/core/shapes.h"
 
 namespace lf::motion {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSmallAngle = 1e-6;     ///< below this the Taylor series of sin(x/2)/x is used
 constexpr double kMinCandidate = 0.1;   ///< pytorch3d's clamp of the matrix->quat denominators
-
-void check_last(const torch::Tensor& x, int64_t n, const char* what) {
-  LF_CHECK(x.defined() && x.dim() >= 1 && x.size(-1) == n, "{}: expected a tensor (..., {}), got {}", what, n,
-           x.defined() ? detail::shape_str(x.sizes().vec()) : std::string("an undefined tensor"));
-}
 
 void check_mat(const torch::Tensor& R, const char* what) {
   LF_CHECK(R.defined() && R.dim() >= 2 && R.size(-1) == 3 && R.size(-2) == 3,
@@ -47,8 +43,8 @@ torch::Tensor sin_half_over(const torch::Tensor& angle) {
 }  // namespace
 
 torch::Tensor qmul(const torch::Tensor& q, const torch::Tensor& r) {
-  check_last(q, 4, "qmul (q)");
-  check_last(r, 4, "qmul (r)");
+  check_last_dim(q, 4, "qmul (q)");
+  check_last_dim(r, 4, "qmul (r)");
   // Same term order as common/quaternion.py (outer product terms[i][j] = r_i q_j).
   auto q0 = comp(q, 0), q1 = comp(q, 1), q2 = comp(q, 2), q3 = comp(q, 3);
   auto r0 = comp(r, 0), r1 = comp(r, 1), r2 = comp(r, 2), r3 = comp(r, 3);
@@ -60,18 +56,18 @@ torch::Tensor qmul(const torch::Tensor& q, const torch::Tensor& r) {
 }
 
 torch::Tensor qinv(const torch::Tensor& q) {
-  check_last(q, 4, "qinv");
+  check_last_dim(q, 4, "qinv");
   return torch::cat({q.slice(-1, 0, 1), -q.slice(-1, 1, 4)}, -1);
 }
 
 torch::Tensor qnormalize(const torch::Tensor& q) {
-  check_last(q, 4, "qnormalize");
+  check_last_dim(q, 4, "qnormalize");
   return q / q.norm(2, -1, true);
 }
 
 torch::Tensor qrot(const torch::Tensor& q, const torch::Tensor& v) {
-  check_last(q, 4, "qrot (q)");
-  check_last(v, 3, "qrot (v)");
+  check_last_dim(q, 4, "qrot (q)");
+  check_last_dim(v, 3, "qrot (v)");
   auto u = q.slice(-1, 1, 4);
   auto uv = cross3(u, v);
   auto uuv = cross3(u, uv);
@@ -79,8 +75,8 @@ torch::Tensor qrot(const torch::Tensor& q, const torch::Tensor& v) {
 }
 
 torch::Tensor qbetween(const torch::Tensor& v0, const torch::Tensor& v1) {
-  check_last(v0, 3, "qbetween (v0)");
-  check_last(v1, 3, "qbetween (v1)");
+  check_last_dim(v0, 3, "qbetween (v0)");
+  check_last_dim(v1, 3, "qbetween (v1)");
   auto v = cross3(v0, v1);
   auto w = torch::sqrt((v0 * v0).sum(-1, true) * (v1 * v1).sum(-1, true)) + (v0 * v1).sum(-1, true);
   auto wshape = v.sizes().vec();
@@ -95,7 +91,7 @@ torch::Tensor quat_from_yaw(const torch::Tensor& angle) {
 }
 
 torch::Tensor quat_to_matrix(const torch::Tensor& q) {
-  check_last(q, 4, "quat_to_matrix");
+  check_last_dim(q, 4, "quat_to_matrix");
   auto r = comp(q, 0), i = comp(q, 1), j = comp(q, 2), k = comp(q, 3);
   auto two_s = 2.0 / (q * q).sum(-1);
   auto o = torch::stack({1 - two_s * (j * j + k * k), two_s * (i * j - k * r), two_s * (i * k + j * r),
@@ -131,7 +127,7 @@ torch::Tensor matrix_to_quat(const torch::Tensor& R) {
 }
 
 torch::Tensor rot6d_to_matrix(const torch::Tensor& d6) {
-  check_last(d6, 6, "rot6d_to_matrix");
+  check_last_dim(d6, 6, "rot6d_to_matrix");
   auto c0 = torch::stack({comp(d6, 0), comp(d6, 2), comp(d6, 4)}, -1);
   auto c1 = torch::stack({comp(d6, 1), comp(d6, 3), comp(d6, 5)}, -1);
   auto x = c0 / c0.norm(2, -1, true);
@@ -151,7 +147,7 @@ torch::Tensor rot6d_identity(torch::TensorOptions opts) {
 }
 
 torch::Tensor axis_angle_to_quat(const torch::Tensor& aa) {
-  check_last(aa, 3, "axis_angle_to_quat");
+  check_last_dim(aa, 3, "axis_angle_to_quat");
   auto angle = aa.norm(2, -1, true);  // (..., 1)
   return torch::cat({torch::cos(angle * 0.5), aa * sin_half_over(angle)}, -1);
 }
@@ -159,7 +155,7 @@ torch::Tensor axis_angle_to_quat(const torch::Tensor& aa) {
 torch::Tensor axis_angle_to_matrix(const torch::Tensor& aa) { return quat_to_matrix(axis_angle_to_quat(aa)); }
 
 torch::Tensor quat_to_axis_angle(const torch::Tensor& q) {
-  check_last(q, 4, "quat_to_axis_angle");
+  check_last_dim(q, 4, "quat_to_axis_angle");
   auto qs = torch::where(q.slice(-1, 0, 1) < 0, -q, q);
   auto vec = qs.slice(-1, 1, 4);
   auto half = torch::atan2(vec.norm(2, -1, true), qs.slice(-1, 0, 1));
@@ -183,7 +179,7 @@ torch::Tensor axis_rotation_matrix(char axis, const torch::Tensor& angle) {
 }
 
 torch::Tensor euler_to_matrix(const torch::Tensor& angles, const std::string& order, bool degrees) {
-  check_last(angles, 3, "euler_to_matrix");
+  check_last_dim(angles, 3, "euler_to_matrix");
   LF_CHECK(order.size() == 3 && order.find_first_not_of("XYZxyz") == std::string::npos,
            "euler_to_matrix: rotation order '{}' must be three letters of X, Y, Z (e.g. 'ZXY')", order);
   auto a = degrees ? angles * (kPi / 180.0) : angles;

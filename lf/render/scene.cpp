@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/motion/skeleton.h"
 #include "lf/render/colors.h"
@@ -17,7 +18,6 @@
 namespace lf::render::detail {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kFocusHeight = 0.9;      ///< look-at height above the floor, metres
 constexpr double kMinInsetSpan = 1.0;     ///< the inset shows at least 1 m
 constexpr double kInsetPadFraction = 0.1;

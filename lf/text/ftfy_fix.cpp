@@ -4,6 +4,7 @@
 #include "lf/core/error.h"
 #include "lf/text/html_unescape.h"
 #include "lf/text/text_tables.h"
+#include "lf/text/unicode.h"
 
 #include <array>
 #include <bitset>
@@ -16,7 +17,6 @@ namespace lf::text {
 namespace {
 
 using Bytes = std::string;
-constexpr char32_t kReplacement = 0xFFFD;
 constexpr unsigned char kSubstitute = 0x1A;  // sloppy codecs encode U+FFFD as byte 0x1A
 constexpr size_t kMaxDecodeLength = 1000000;  // ftfy's max_decode_length
 

@@ -4,6 +4,7 @@
 
 #include "lf/core/error.h"
 #include "lf/text/text_tables.h"
+#include "lf/text/unicode.h"
 
 #include <cstdlib>
 #include <mutex>
@@ -15,8 +16,6 @@ namespace {
 
 constexpr size_t kMaxNamedRef = 32;   // html.unescape: [^\t\n\f <&#;]{1,32}
 constexpr size_t kMaxFtfyRef = 24;    // ftfy: &#?[0-9A-Za-z]{1,24};
-constexpr char32_t kReplacement = 0xFFFD;
-constexpr char32_t kMaxCodePoint = 0x10FFFF;
 
 using Table = std::unordered_map<std::string, U32>;
 

@@ -12,7 +12,6 @@
 namespace lf::text {
 namespace {
 
-constexpr char32_t kMaxCodePoint = 0x10FFFF;
 constexpr char32_t kCapitalSigma = 0x3A3;
 constexpr char32_t kSmallSigma = 0x3C3;
 constexpr char32_t kFinalSigma = 0x3C2;

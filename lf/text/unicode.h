@@ -11,6 +11,9 @@ namespace lf::text {
 
 using U32 = std::u32string;
 
+constexpr char32_t kReplacement = 0xFFFD;    ///< U+FFFD REPLACEMENT CHARACTER
+constexpr char32_t kMaxCodePoint = 0x10FFFF;  ///< the last Unicode code point
+
 /// Decodes UTF-8. Encoded surrogates (ED A0..BF xx) are kept as surrogate code points (like
 /// Python's surrogatepass) so fix_surrogates can repair them. Any other invalid byte sequence
 /// throws lf::Error naming `what` and the byte offset.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/core/strings.h"
 #include "lf/core/random.h"
@@ -19,7 +20,6 @@ namespace lf::train {
 namespace {
 
 constexpr double kSwapProbability = 0.5;  // InterHumanDataset: np.random.rand() > 0.5
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr const char* kCaptionSep = "|";
 

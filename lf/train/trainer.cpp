@@ -11,6 +11,7 @@
 #include <map>
 #include <optional>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/diffusion/schedule.h"
@@ -26,7 +27,6 @@ namespace fs = std::filesystem;
 namespace lf::train {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr uint64_t kSeedStride = 1000003;  // step generators: seed * stride + step
 constexpr uint64_t kValSeedOffset = 777;   // the validation batch's generator
 constexpr const char* kFormat = "lf-train-checkpoint";

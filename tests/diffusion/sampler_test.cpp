@@ -20,9 +20,7 @@ namespace ld = lf::diffusion;
 using ld::Schedule;
 using ld::StepState;
 
-torch::Tensor golden(const std::string& name) {
-  return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
-}
+using lf::test::golden;
 
 Schedule ddim50() {
   return ld::respace(ld::make_schedule("cosine", 1000), ld::space_timesteps(1000, "ddim50"));

@@ -16,9 +16,7 @@ namespace {
 using lf::diffusion::Schedule;
 namespace ld = lf::diffusion;
 
-torch::Tensor golden(const std::string& name) {
-  return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
-}
+using lf::test::golden;
 
 std::vector<int64_t> range_vec(int64_t start, int64_t stop, int64_t step) {
   std::vector<int64_t> v;

@@ -26,9 +26,7 @@ constexpr int64_t kEvaluatorTensors = 63;       // evaluator_state_dict_keys.txt
 constexpr double kGoldenLatentScale = 3.162553; // README: latent_scale = 3.162553
 constexpr int64_t kCoBatch = 3;                 // eval_motions rows; the first 3 prompts are paired
 
-torch::Tensor golden(const std::string& name) {
-  return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
-}
+using lf::test::golden;
 
 class EvaluatorGolden : public ::testing::Test {
  protected:

@@ -20,9 +20,7 @@ namespace ev = lf::eval;
 constexpr double kRelTol = 1e-4;  // brief: every metrics.json value within 1e-4 relative
 constexpr int64_t kPairedRows = 192;  // metric_text_emb rows (2 batches of 96)
 
-torch::Tensor golden(const std::string& name) {
-  return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
-}
+using lf::test::golden;
 const lf::io::Json& metrics_json() {
   static const lf::io::Json j = lf::io::read_json(lf::test::shared_path("golden/intergen-tiny/metrics.json"));
   return j;

@@ -22,9 +22,7 @@ constexpr int64_t kTextCondPrompts = 16;  // config.yaml text.text_cond_prompts
 constexpr int64_t kClipOutPrompts = 4;    // text.clip_out_prompts
 constexpr int64_t kGoldenTensors = 106;   // state_dict_keys.txt
 
-torch::Tensor golden(const std::string& name) {
-  return lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/" + name));
-}
+using lf::test::golden;
 
 /// The golden sizes (../shared/golden/intergen-tiny/config.yaml `model:`).
 ModelConfig golden_config() { return ModelConfig::golden_tiny(); }

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "lf/core/error.h"
+#include "lf/io/npy.h"
 
 namespace fs = std::filesystem;
 
@@ -17,6 +18,10 @@ std::string shared_path(const std::string& rel) {
   LF_CHECK(fs::exists(p), "test input missing: {} (the shared folder is expected at {}; set "
            "LF_SHARED_DIR to point elsewhere)", p.string(), root.string());
   return fs::absolute(p).lexically_normal().string();
+}
+
+torch::Tensor golden(const std::string& name) {
+  return lf::io::read_npy(shared_path("golden/intergen-tiny/" + name));
 }
 
 std::string source_path(const std::string& rel) { return (fs::path(LF_SOURCE_DIR) / rel).string(); }

@@ -21,6 +21,9 @@ struct SeedingFixture : public ::testing::Test {
 /// missing file if it does not exist, so the test fails saying exactly what is absent.
 std::string shared_path(const std::string& rel);
 
+/// The golden array `name` of ../shared/golden/intergen-tiny (read with lf::io::read_npy).
+torch::Tensor golden(const std::string& name);
+
 /// Absolute path of `rel` under the repository root.
 std::string source_path(const std::string& rel);
 

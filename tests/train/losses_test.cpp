@@ -27,7 +27,7 @@ constexpr double kGradTol = 1e-6;      // central differences in float64, gradie
 constexpr int64_t kDiffusionSteps = 1000;
 
 std::string golden_path(const std::string& name) { return lf::test::shared_path("golden/intergen-tiny/" + name); }
-torch::Tensor golden(const std::string& name) { return lf::io::read_npy(golden_path(name)); }
+using lf::test::golden;
 
 lf::motion::Normalizer golden_normalizer() {
   return lf::motion::Normalizer::from_files(golden_path("global_mean.npy"), golden_path("global_std.npy"));
