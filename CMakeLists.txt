@@ -15,6 +15,8 @@ option(LF_BUILD_APPS "lf: build the lf CLI and benchmark apps" ON)
 option(LF_WARNINGS_AS_ERRORS "lf: treat compiler warnings as errors (CI)" OFF)
 set(LF_WITH_OPENCV "AUTO" CACHE STRING "lf: build lf::render with OpenCV (AUTO, ON, OFF)")
 option(LF_USE_PCH "lf: precompile <torch/torch.h> once and reuse it in every target" ON)
+option(LF_UNITY_BUILD "lf: compile each target's sources in batches (unity build; LibTorch's headers are parsed and their inline code generated once per batch)" ON)
+set(LF_UNITY_BATCH_SIZE 16 CACHE STRING "lf: sources per unity batch (0 = one batch per target)")
 set(LF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
     "lf: the shared folder (goldens, real mocap) read by tests; never copied into the repo")
 
@@ -24,6 +26,11 @@ include(third_party/dependencies.cmake)
 set(LF_WARNING_FLAGS -Wall -Wextra -Wno-unused-parameter)
 if(LF_WARNINGS_AS_ERRORS)
   list(APPEND LF_WARNING_FLAGS -Werror)
+endif()
+if(LF_UNITY_BUILD AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # A unity batch #includes each source, so GCC sees a test fixture in an anonymous namespace
+  # "in a header" and warns; every source is still its own file as far as linkage goes.
+  list(APPEND LF_WARNING_FLAGS -Wno-subobject-linkage)
 endif()
 
 if(LF_USE_PCH)
@@ -43,6 +50,9 @@ function(lf_target_defaults target)
   target_compile_definitions(${target} PRIVATE LF_VERSION="${PROJECT_VERSION}")
   if(LF_USE_PCH)
     target_precompile_headers(${target} REUSE_FROM lf_pch)
+  endif()
+  if(LF_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${LF_UNITY_BATCH_SIZE})
   endif()
 endfunction()
 
