@@ -17,20 +17,24 @@ T0=$SECONDS
 cmake --build "$B" -j"$(nproc)" > "$OUT/build.log" 2>&1 || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
 echo "== build ok in $((SECONDS - T0)) s; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
 T0=$SECONDS
-timeout "${LF_CTEST_BUDGET_S:-1200}" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
+# One intra-op thread per test: 16 tests in parallel with 16 threads each thrash the machine.
+OMP_NUM_THREADS="${LF_CTEST_THREADS:-1}" timeout "${LF_CTEST_BUDGET_S:-1200}" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
 echo "== ctest took $((SECONDS - T0)) s"
 grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
 "$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | tail -3
 "$LF_PYTHON" scripts/convert_intergen.py "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" "$B/tiny.pt" > /dev/null
-for dev in cpu cuda; do
-  "$B/apps/lf/lf" generate --config configs/generate/tiny.yaml --checkpoint "$B/tiny.pt" --quiet \
-    --trajectory configs/trajectories/circle_r1.csv \
+for run in cpu:text cuda:text cpu:guided cuda:guided; do
+  dev=${run%%:*}; traj=(); [ "${run#*:}" = guided ] && traj=(--trajectory configs/trajectories/circle_r1.csv)
+  "$B/apps/lf/lf" generate --config configs/generate/tiny.yaml --checkpoint "$B/tiny.pt" --quiet "${traj[@]}" \
     --set assets.vocab="$LF_SHARED_DIR/data/clip/bpe_simple_vocab_16e6.txt.gz" \
     --set assets.mean="$LF_SHARED_DIR/data/stats/interhuman_262/global_mean.npy" \
-    --set assets.std="$LF_SHARED_DIR/data/stats/interhuman_262/global_std.npy" --set device=$dev --out "$B/gen_$dev"
+    --set assets.std="$LF_SHARED_DIR/data/stats/interhuman_262/global_std.npy" --set device=$dev --out "$B/gen_${run/:/_}"
 done
-"$LF_PYTHON" -c "import numpy as n,sys;a,b=[n.load(sys.argv[i]+'/motion.npy') for i in (1,2)];print('== cpu vs cuda guided generate (tiny, 50 steps): max abs diff',abs(a-b).max(),'max |x|',abs(a).max())" "$B/gen_cpu" "$B/gen_cuda"
-grep -o '"avg_err_m": [^,]*' "$B/gen_cpu/report.json" "$B/gen_cuda/report.json" | head -2
+for kind in text guided; do
+  "$LF_PYTHON" -c "import numpy as n,sys;a,b=[n.load(sys.argv[i]+'/motion.npy') for i in (2,3)];print('== cpu vs cuda',sys.argv[1],'generate (tiny, DDIM 50): max abs diff',abs(a-b).max(),'max |x|',abs(a).max())" $kind "$B/gen_cpu_$kind" "$B/gen_cuda_$kind"
+done
+for dev in cpu cuda; do echo "$dev guided: $(grep -o '"avg_err_m": [^,]*' "$B/gen_${dev}_guided/report.json" | head -1)"; done
+[ "${LF_GPU_BENCH:-1}" = 1 ] || exit 0
 echo "== bench (full-size InterGen, random weights)"
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 "$B/apps/bench/lf_bench" --device cuda --iters 10 --sample-steps 50 --guidance 1 --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy"
