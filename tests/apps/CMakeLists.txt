@@ -12,3 +12,11 @@ endif()
 if(TARGET lf_opencv)
   target_compile_definitions(lf_cli_tests PRIVATE LF_HAVE_OPENCV=1)
 endif()
+
+# The CLI and a test binary must name libstdc++ before LibTorch (see tests/support/check_link_order.sh).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_test(NAME Link.LibstdcxxIsSearchedBeforeLibtorch
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/support/check_link_order.sh
+                   $<TARGET_FILE:lf_cli> $<TARGET_FILE:lf_cli_tests>)
+  set_tests_properties(Link.LibstdcxxIsSearchedBeforeLibtorch PROPERTIES LABELS unit)
+endif()
