@@ -69,40 +69,6 @@ EvaluatorConfig EvaluatorConfig::golden_tiny() {
   return c;
 }
 
-// ---- masked post-norm encoder ----------------------------------------------------------------------
-
-MaskedEncoderLayerImpl::MaskedEncoderLayerImpl(const lf::model::TransformerEncoderOptions& o) : dropout_p(o.dropout()) {
-  self_attn = register_module(
-      "self_attn", lf::text::MultiheadAttention(lf::text::MultiheadAttentionOptions(o.d_model(), o.nhead()).dropout(o.dropout())));
-  linear1 = register_module("linear1", torch::nn::Linear(o.d_model(), o.dim_feedforward()));
-  linear2 = register_module("linear2", torch::nn::Linear(o.dim_feedforward(), o.d_model()));
-  norm1 = register_module("norm1", layer_norm(o.d_model()));
-  norm2 = register_module("norm2", layer_norm(o.d_model()));
-}
-
-torch::Tensor MaskedEncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask) {
-  const bool drop = is_training() && dropout_p > 0;
-  auto sa = self_attn(x, x, key_padding_mask);  // (B, L, W); padded keys ignored
-  if (drop) sa = torch::dropout(sa, dropout_p, true);
-  auto h = norm1(x + sa);
-  auto ff = torch::gelu(linear1(h));  // exact GELU
-  if (drop) ff = torch::dropout(ff, dropout_p, true);
-  ff = linear2(ff);
-  if (drop) ff = torch::dropout(ff, dropout_p, true);
-  return norm2(h + ff);  // (B, L, W)
-}
-
-MaskedEncoderImpl::MaskedEncoderImpl(const lf::model::TransformerEncoderOptions& o) {
-  layers = register_module("layers", torch::nn::ModuleList());
-  for (int64_t i = 0; i < o.num_layers(); ++i) layers->push_back(MaskedEncoderLayer(o));
-}
-
-torch::Tensor MaskedEncoderImpl::forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask) {
-  torch::Tensor h = x;
-  for (const auto& layer : *layers) h = layer->as<MaskedEncoderLayerImpl>()->forward(h, key_padding_mask);
-  return h;
-}
-
 // ---- MotionEncoder --------------------------------------------------------------------------------
 
 MotionEncoderImpl::MotionEncoderImpl(const EvaluatorConfig& cfg) {
@@ -112,7 +78,8 @@ MotionEncoderImpl::MotionEncoderImpl(const EvaluatorConfig& cfg) {
   sequence_pos_encoder = register_module("sequence_pos_encoder", lf::model::PositionalEncoding(D, cfg.max_len));
   transformer = register_module(
       "transformer",
-      MaskedEncoder(lf::model::TransformerEncoderOptions(D, cfg.num_heads, cfg.ff_size, cfg.num_layers).dropout(cfg.dropout)));
+      lf::model::TransformerEncoder(
+          lf::model::TransformerEncoderOptions(D, cfg.num_heads, cfg.ff_size, cfg.num_layers).dropout(cfg.dropout)));
   out_ln = register_module("out_ln", layer_norm(D));
   out = register_module("out", torch::nn::Linear(D, cfg.emb_dim));
 }

@@ -57,29 +57,6 @@ struct EvaluatorConfig : lf::Config {
   static EvaluatorConfig golden_tiny();
 };
 
-/// nn.TransformerEncoderLayer(batch_first, post-norm, exact GELU) WITH src_key_padding_mask:
-/// x = norm1(x + self_attn(x, kpm)); x = norm2(x + linear2(dropout(gelu(linear1(x))))).
-class MaskedEncoderLayerImpl : public torch::nn::Module {
- public:
-  explicit MaskedEncoderLayerImpl(const lf::model::TransformerEncoderOptions& o);
-  /// x (B, L, W), key_padding_mask (B, L) bool true = ignore -> (B, L, W).
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask);
-  double dropout_p;
-  lf::text::MultiheadAttention self_attn{nullptr};
-  torch::nn::Linear linear1{nullptr}, linear2{nullptr};
-  torch::nn::LayerNorm norm1{nullptr}, norm2{nullptr};
-};
-TORCH_MODULE(MaskedEncoderLayer);
-
-/// nn.TransformerEncoder (no final norm) of MaskedEncoderLayers: `layers.N`.
-class MaskedEncoderImpl : public torch::nn::Module {
- public:
-  explicit MaskedEncoderImpl(const lf::model::TransformerEncoderOptions& o);
-  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask);  // (B, L, W)
-  torch::nn::ModuleList layers{nullptr};
-};
-TORCH_MODULE(MaskedEncoder);
-
 /// models/nets.py:MotionEncoder: [query_token | embed_motion(x)] + PE -> transformer (padding
 /// masked) -> out_ln -> out(row 0). No normalisation here (InterCLIP does it).
 class MotionEncoderImpl : public torch::nn::Module {
@@ -90,7 +67,7 @@ class MotionEncoderImpl : public torch::nn::Module {
   torch::Tensor query_token;  // (1, D)
   torch::nn::Linear embed_motion{nullptr};
   lf::model::PositionalEncoding sequence_pos_encoder{nullptr};
-  MaskedEncoder transformer{nullptr};
+  lf::model::TransformerEncoder transformer{nullptr};  // called with the padding mask
   torch::nn::LayerNorm out_ln{nullptr};
   torch::nn::Linear out{nullptr};
 };

@@ -23,9 +23,9 @@ TransformerEncoderLayerImpl::TransformerEncoderLayerImpl(const TransformerEncode
   norm2 = register_module("norm2", layer_norm(o.d_model()));
 }
 
-torch::Tensor TransformerEncoderLayerImpl::forward(const torch::Tensor& x) {
+torch::Tensor TransformerEncoderLayerImpl::forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask) {
   const bool drop = is_training() && dropout_p > 0;
-  auto sa = self_attn(x, x);  // (B, L, W), no mask: attends over every position incl. padding
+  auto sa = self_attn(x, x, key_padding_mask);  // (B, L, W); the text path passes no mask
   if (drop) sa = torch::dropout(sa, dropout_p, true);
   auto h = norm1(x + sa);
   auto ff = torch::gelu(linear1(h));  // exact GELU
@@ -40,9 +40,9 @@ TransformerEncoderImpl::TransformerEncoderImpl(const TransformerEncoderOptions& 
   for (int64_t i = 0; i < o.num_layers(); ++i) layers->push_back(TransformerEncoderLayer(o));
 }
 
-torch::Tensor TransformerEncoderImpl::forward(const torch::Tensor& x) {
+torch::Tensor TransformerEncoderImpl::forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask) {
   torch::Tensor h = x;
-  for (const auto& layer : *layers) h = layer->as<TransformerEncoderLayerImpl>()->forward(h);
+  for (const auto& layer : *layers) h = layer->as<TransformerEncoderLayerImpl>()->forward(h, key_padding_mask);
   return h;
 }
 

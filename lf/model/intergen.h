@@ -32,11 +32,13 @@ struct TransformerEncoderOptions {
 };
 
 /// nn.TransformerEncoderLayer(batch_first, norm_first=False, activation="gelu"):
-/// x = norm1(x + self_attn(x)); x = norm2(x + linear2(dropout(gelu(linear1(x))))). No mask.
+/// x = norm1(x + self_attn(x, kpm)); x = norm2(x + linear2(dropout(gelu(linear1(x))))). The text path
+/// passes no mask; InterCLIP's motion encoder (lf::eval) passes its padding mask.
 class TransformerEncoderLayerImpl : public torch::nn::Module {
  public:
   explicit TransformerEncoderLayerImpl(const TransformerEncoderOptions& o);
-  torch::Tensor forward(const torch::Tensor& x);  // (B, L, W) -> (B, L, W)
+  /// key_padding_mask (B, L) bool, true = ignore, or undefined (attend everywhere, as the text path).
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask = {});  // (B, L, W)
   double dropout_p;
   lf::text::MultiheadAttention self_attn{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
@@ -48,7 +50,8 @@ TORCH_MODULE(TransformerEncoderLayer);
 class TransformerEncoderImpl : public torch::nn::Module {
  public:
   explicit TransformerEncoderImpl(const TransformerEncoderOptions& o);
-  torch::Tensor forward(const torch::Tensor& x);  // (B, L, W) -> (B, L, W)
+  /// key_padding_mask (B, L) bool, true = ignore, or undefined (attend everywhere, as the text path).
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& key_padding_mask = {});  // (B, L, W)
   torch::nn::ModuleList layers{nullptr};
 };
 TORCH_MODULE(TransformerEncoder);
