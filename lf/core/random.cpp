@@ -3,17 +3,28 @@
 #include "lf/core/error.h"
 
 namespace lf {
+namespace {
+
+/// Host noise to `device`. To CUDA through pinned memory without blocking the host: a copy from
+/// pageable memory waits for the device's queue to drain (one synchronisation per draw).
+torch::Tensor move_noise(const torch::Tensor& host, torch::Device device) {
+  if (device.is_cpu()) return host;
+  if (device.is_cuda()) return host.pin_memory().to(device, /*non_blocking=*/true);
+  return host.to(device);
+}
+
+}  // namespace
 
 torch::Generator make_generator(uint64_t seed) {
   return at::detail::createCPUGenerator(seed);
 }
 
 torch::Tensor randn(torch::IntArrayRef shape, torch::Generator& gen, torch::Device device) {
-  return torch::randn(shape, gen, torch::TensorOptions().dtype(torch::kFloat32)).to(device);
+  return move_noise(torch::randn(shape, gen, torch::TensorOptions().dtype(torch::kFloat32)), device);
 }
 
 torch::Tensor rand(torch::IntArrayRef shape, torch::Generator& gen, torch::Device device) {
-  return torch::rand(shape, gen, torch::TensorOptions().dtype(torch::kFloat32)).to(device);
+  return move_noise(torch::rand(shape, gen, torch::TensorOptions().dtype(torch::kFloat32)), device);
 }
 
 int64_t randint(int64_t n, torch::Generator& gen) {

@@ -36,62 +36,78 @@ Adapter::Adapter(AdapterConfig cfg, int64_t leader, lf::motion::Normalizer norma
   }
 }
 
-torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames) const {
-  // ja, jb (T, 22, 3); frames (T) bool: frames the joint terms count on.
+void Adapter::to_device(torch::Device d, torch::ScalarType dtype) const {
+  if (device_ && *device_ == d && caps_d_->radius_sum.scalar_type() == dtype) return;
+  norm_d_ = norm_.to(d);
+  caps_d_.emplace(cfg_.capsules, d, dtype);
+  device_ = d;
+}
+
+torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
+                            const CapsuleSet& caps) const {
+  // ja, jb (B, T, 22, 3); frames (B, T) bool: frames the joint terms count on.
   auto l_joint = joint_hinge_loss(ja, jb, cfg_.delta, frames) +
-                 capsule_hinge_loss(ja, jb, cfg_.capsules, cfg_.capsule_margin, frames);
-  if (cfg_.lambda_velocity == 0 || ja.size(0) < 2) return l_joint;
+                 capsule_hinge_loss(ja, jb, caps, cfg_.capsule_margin, frames);
+  if (cfg_.lambda_velocity == 0 || ja.size(-3) < 2) return l_joint;
   return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames);
 }
 
 torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) const {
   LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
-  const auto dev = x0.device();
-  auto std_all = norm_.std().to(dev, torch::kFloat32);
+  to_device(x0.device(), x0.scalar_type());
+  const auto& norm = *norm_d_;
+  const auto& caps = *caps_d_;
+  auto std_all = norm.std().to(torch::kFloat32);                                  // (262)
   auto out = x0.clone();                                                          // (B, T, 524)
   AdapterResult r;
-  for (int64_t b = 0; b < x0.size(0); ++b) {
-    auto fa = norm_.denormalize(x0[b].narrow(-1, leader_ * kFeatDim, kFeatDim));  // (T, 262)
-    auto fb = norm_.denormalize(x0[b].narrow(-1, follower_ * kFeatDim, kFeatDim));
-    auto ja = lf::motion::positions(fa).detach();                                 // (T, 22, 3)
-    auto jb = lf::motion::positions(fb).detach();
-    auto pen = penetration(ja, jb, cfg_.capsules);
-    auto colliding = pen.colliding;                                               // (T) bool
-    const int64_t before = colliding.sum().item<int64_t>();
-    r.collision_frames_before += before;
-    if (before == 0) continue;
-    auto cf = colliding.to(torch::kFloat32).unsqueeze(-1);                        // (T, 1)
-    // Reverse motion: along the horizontal leader→follower root direction by depth + push_m.
-    auto dir = jb.select(-2, 0) - ja.select(-2, 0);                               // (T, 3)
-    dir.select(-1, 1).zero_();
-    auto len = dir.norm(2, -1, true);                                             // (T, 1)
-    auto fallback = torch::zeros_like(dir);
-    fallback.select(-1, 0).fill_(1.0);
-    dir = torch::where(len > kMinHorizontal, dir / len.clamp_min(kMinHorizontal), fallback);
-    auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;      // (T, 3)
-    auto horiz = torch::ones({kCoords}, dir.options());
-    horiz[1] = 0;
-    torch::Tensor off_final;
-    {
-      torch::AutoGradMode enable(true);
-      auto var = torch::zeros_like(push).requires_grad_(true);                    // (T, 3) metres
-      torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
-      auto offset = [&]() { return push + var * horiz * cf; };
-      r.loss_before += loss(ja, jb + offset().unsqueeze(-2), colliding).item<double>();
-      for (int64_t i = 0; i < cfg_.iters; ++i) {
-        opt.zero_grad();
-        auto l = loss(ja, jb + offset().unsqueeze(-2), colliding);
-        l.backward();
-        opt.step();
-      }
-      off_final = offset().detach();
-      r.loss_after += loss(ja, jb + off_final.unsqueeze(-2), colliding).item<double>();
-    }
-    auto fb_new = out[b].narrow(-1, follower_ * kFeatDim, kFeatDim);              // (T, 262) view
-    fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);
-    auto jb_new = lf::motion::positions(norm_.denormalize(fb_new));
-    r.collision_frames_after += penetration(ja, jb_new, cfg_.capsules).colliding.sum().item<int64_t>();
+  auto fa = norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim));        // (B, T, 262)
+  auto fb = norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim));
+  auto ja = lf::motion::positions(fa).detach();                                      // (B, T, 22, 3)
+  auto jb = lf::motion::positions(fb).detach();
+  auto pen = penetration(ja, jb, caps);
+  auto colliding = pen.colliding;                                                 // (B, T) bool
+  r.collision_frames_before = colliding.sum().item<int64_t>();                    // synchronises once
+  if (r.collision_frames_before == 0) {
+    if (result) *result = r;
+    return out;
   }
+  auto cf = colliding.to(torch::kFloat32).unsqueeze(-1);                          // (B, T, 1)
+  // Reverse motion: along the horizontal leader→follower root direction by depth + push_m.
+  auto dir = jb.select(-2, 0) - ja.select(-2, 0);                                 // (B, T, 3)
+  dir.select(-1, 1).zero_();
+  auto len = dir.norm(2, -1, true);                                               // (B, T, 1)
+  auto fallback = torch::zeros_like(dir);
+  fallback.select(-1, 0).fill_(1.0);
+  dir = torch::where(len > kMinHorizontal, dir / len.clamp_min(kMinHorizontal), fallback);
+  auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;        // (B, T, 3)
+  auto horiz = torch::ones({kCoords}, dir.options());
+  horiz[1] = 0;
+  torch::Tensor off_final, loss_before, loss_after;                               // () each
+  {
+    torch::AutoGradMode enable(true);
+    auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
+    torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
+    auto offset = [&]() { return push + var * horiz * cf; };
+    loss_before = loss(ja, jb + offset().unsqueeze(-2), colliding, caps).detach();
+    for (int64_t i = 0; i < cfg_.iters; ++i) {
+      opt.zero_grad();
+      auto l = loss(ja, jb + offset().unsqueeze(-2), colliding, caps);
+      l.backward();
+      opt.step();
+    }
+    off_final = offset().detach();
+    loss_after = loss(ja, jb + off_final.unsqueeze(-2), colliding, caps).detach();
+  }
+  auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
+  fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);
+  auto jb_new = lf::motion::positions(norm.denormalize(fb_new));
+  auto after = penetration(ja, jb_new, caps).colliding.sum().to(torch::kFloat64);
+  // The pass's second and last synchronisation: (3) -> host.
+  auto host = torch::stack({loss_before.to(torch::kFloat64), loss_after.to(torch::kFloat64), after}).to(torch::kCPU);
+  auto h = host.accessor<double, 1>();
+  r.loss_before = h[0];
+  r.loss_after = h[1];
+  r.collision_frames_after = static_cast<int64_t>(std::lround(h[2]));
   if (result) *result = r;
   return out;
 }

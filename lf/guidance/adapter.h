@@ -10,9 +10,11 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "lf/diffusion/sampler.h"
+#include "lf/guidance/capsule.h"
 #include "lf/guidance/config.h"
 #include "lf/motion/normalizer.h"
 
@@ -35,6 +37,8 @@ class Adapter : public lf::diffusion::StepHook {
   void after_model(lf::diffusion::StepState& s) override;
 
   /// One adapter pass on a normalised pair x0 (B, T, 524); returns the edited x0 (B, T, 524).
+  /// The batch is optimised at once (Adam is elementwise and the loss a sum over samples, so each
+  /// sample moves as if alone); samples without a collision are left bit for bit.
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr) const;
 
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
@@ -42,13 +46,19 @@ class Adapter : public lf::diffusion::StepHook {
   void clear_stats() { stats_.clear(); }
 
  private:
-  torch::Tensor loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames) const;
+  torch::Tensor loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
+                     const CapsuleSet& caps) const;
+  /// The normaliser and capsules (of dtype) on device d, copied once per device.
+  void to_device(torch::Device d, torch::ScalarType dtype) const;
 
   AdapterConfig cfg_;
   int64_t leader_, follower_;
   lf::motion::Normalizer norm_;
   std::vector<int64_t> steps_;
   std::vector<StepStats> stats_;
+  mutable std::optional<torch::Device> device_;
+  mutable std::optional<lf::motion::Normalizer> norm_d_;
+  mutable std::optional<CapsuleSet> caps_d_;
 };
 
 }  // namespace lf::guidance

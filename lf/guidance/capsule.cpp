@@ -96,31 +96,43 @@ void check_joints(const torch::Tensor& joints, const char* what) {
            std::string(c10::toString(joints.scalar_type())));
 }
 
-torch::Tensor capsule_gaps(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleConfig& cfg) {
-  check_joints(joints_a, "capsule_gaps: joints_a");
-  check_joints(joints_b, "capsule_gaps: joints_b");
-  const auto& bl = lf::motion::bones();
+CapsuleSet::CapsuleSet(const CapsuleConfig& cfg, torch::Device device, torch::ScalarType dtype) {
   std::vector<int64_t> par, chi;
-  for (const auto& bone : bl) {
+  for (const auto& bone : lf::motion::bones()) {
     par.push_back(bone.first);
     chi.push_back(bone.second);
   }
-  auto dev = joints_a.device();
-  auto ip = torch::tensor(par, torch::kLong).to(dev), ic = torch::tensor(chi, torch::kLong).to(dev);
+  parent = torch::tensor(par, torch::kLong).to(device);
+  child = torch::tensor(chi, torch::kLong).to(device);
+  auto r = cfg.bone_radii().to(device, dtype);    // (21)
+  radius_sum = r.unsqueeze(1) + r.unsqueeze(0);  // (21, 21)
+}
+
+torch::Tensor capsule_gaps(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleConfig& cfg) {
+  check_joints(joints_a, "capsule_gaps: joints_a");
+  return capsule_gaps(joints_a, joints_b, CapsuleSet(cfg, joints_a.device(), joints_a.scalar_type()));
+}
+
+torch::Tensor capsule_gaps(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleSet& caps) {
+  check_joints(joints_a, "capsule_gaps: joints_a");
+  check_joints(joints_b, "capsule_gaps: joints_b");
   const int64_t jdim = joints_a.dim() - 2;
-  auto a0 = joints_a.index_select(jdim, ip).unsqueeze(-2);  // (..., 21, 1, 3)
-  auto a1 = joints_a.index_select(jdim, ic).unsqueeze(-2);
+  auto a0 = joints_a.index_select(jdim, caps.parent).unsqueeze(-2);  // (..., 21, 1, 3)
+  auto a1 = joints_a.index_select(jdim, caps.child).unsqueeze(-2);
   const int64_t jdim_b = joints_b.dim() - 2;
-  auto b0 = joints_b.index_select(jdim_b, ip).unsqueeze(-3);  // (..., 1, 21, 3)
-  auto b1 = joints_b.index_select(jdim_b, ic).unsqueeze(-3);
+  auto b0 = joints_b.index_select(jdim_b, caps.parent).unsqueeze(-3);  // (..., 1, 21, 3)
+  auto b1 = joints_b.index_select(jdim_b, caps.child).unsqueeze(-3);
   auto d = segment_distance(a0, a1, b0, b1);  // (..., 21, 21)
-  auto r = cfg.bone_radii().to(d.options());  // (21)
-  auto rsum = r.unsqueeze(1) + r.unsqueeze(0);  // (21, 21)
-  return d - rsum;
+  return d - caps.radius_sum;
 }
 
 Penetration penetration(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleConfig& cfg) {
-  auto gaps = capsule_gaps(joints_a, joints_b, cfg);  // (..., 21, 21)
+  check_joints(joints_a, "penetration: joints_a");
+  return penetration(joints_a, joints_b, CapsuleSet(cfg, joints_a.device(), joints_a.scalar_type()));
+}
+
+Penetration penetration(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleSet& caps) {
+  auto gaps = capsule_gaps(joints_a, joints_b, caps);        // (..., 21, 21)
   auto depth = (-gaps).clamp_min(0).flatten(-2).amax(-1);  // (...)
   return Penetration{depth, depth > 0};
 }

@@ -52,9 +52,19 @@ struct CapsuleConfig : lf::Config {
 torch::Tensor segment_distance(const torch::Tensor& p0, const torch::Tensor& p1, const torch::Tensor& q0,
                                const torch::Tensor& q1);
 
+/// The capsules of a CapsuleConfig as tensors on one device: built once, so that repeated queries
+/// (the adapter's optimiser loop) copy nothing from the host.
+struct CapsuleSet {
+  CapsuleSet(const CapsuleConfig& cfg, torch::Device device, torch::ScalarType dtype);
+  torch::Tensor parent, child;  ///< (21) int64: joint index of each bone's two ends
+  torch::Tensor radius_sum;     ///< (21, 21): radius of bone i of a + radius of bone k of b
+};
+
 /// Capsule surface gap for every cross pair: joints (..., 22, 3) each -> (..., 21, 21) = d - ra - rb
 /// (negative = penetration), entry [i][k] = bone i of a vs bone k of b.
 torch::Tensor capsule_gaps(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleConfig& cfg);
+/// The same with a prebuilt CapsuleSet (on the joints' device, of their dtype).
+torch::Tensor capsule_gaps(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleSet& caps);
 
 struct Penetration {
   torch::Tensor depth_per_frame;  ///< (...) max over the 21×21 cross pairs of max(0, ra + rb - d), metres
@@ -62,6 +72,7 @@ struct Penetration {
 };
 /// joints_a, joints_b: (..., 22, 3) global joint positions in metres (typically (T, 22, 3)).
 Penetration penetration(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleConfig& cfg);
+Penetration penetration(const torch::Tensor& joints_a, const torch::Tensor& joints_b, const CapsuleSet& caps);
 
 struct PenetrationSummary {
   int64_t frames = 0;               ///< number of frames examined

@@ -26,6 +26,9 @@ torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tenso
 /// joints (..., 22, 3); margin >= 0 metres; frame_mask as in joint_hinge_loss.
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
                                  const CapsuleConfig& cfg, double margin, const torch::Tensor& frame_mask = {});
+/// The same with a prebuilt CapsuleSet (on the joints' device, of their dtype).
+torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
+                                 const CapsuleSet& caps, double margin, const torch::Tensor& frame_mask = {});
 
 /// Paper eq. 7 read as the cosine similarity of per-joint velocities:
 ///   L = Σ_{t=1}^{n-1} Σ_{j=1}^{22} v_a(t,j)·v_b(t,j) / (|v_a(t,j)| |v_b(t,j)| + eps),

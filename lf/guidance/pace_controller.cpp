@@ -93,21 +93,35 @@ StepStats& PaceController::stats_for(const lf::diffusion::StepState& s) {
   return stats_.back();
 }
 
-std::pair<double, double> PaceController::errors(const torch::Tensor& x0) const {
-  double sq = 0, dist = 0;
-  int64_t n_entries = 0, n_frames = 0;
+void PaceController::to_device(torch::Device d) {
+  if (device_ && *device_ == d) return;
+  norm_d_ = norm_.to(d);
+  points_d_ = targets_.points.to(d);
+  mask_d_ = targets_.mask.to(d);
+  device_ = d;
+}
+
+torch::Tensor PaceController::error_sums(const torch::Tensor& x0) const {
+  auto sums = torch::zeros({4}, x0.options().dtype(torch::kFloat32));                  // (4)
   for (int64_t p : leaders_) {
-    auto root = norm_.denormalize(person(x0, p)).narrow(-1, 0, kCoords).to(torch::kCPU);  // (B, T, 3)
-    auto tgt = targets_.points.select(1, p);
-    auto m = targets_.mask.select(1, p).to(torch::kFloat32);
+    auto root = norm_d_->denormalize(person(x0, p)).narrow(-1, 0, kCoords);           // (B, T, 3)
+    auto tgt = points_d_.select(1, p);
+    auto m = mask_d_.select(1, p).to(torch::kFloat32);
     auto e = torch::where(m > 0, root - tgt, torch::zeros_like(tgt));
-    sq += e.pow(2).sum().item<double>();
-    n_entries += m.sum().item<int64_t>();
-    auto fm = m.amax(-1);                                          // (B, T)
-    dist += (e.pow(2).sum(-1).sqrt() * fm).sum().item<double>();
-    n_frames += fm.sum().item<int64_t>();
+    auto fm = m.amax(-1);                                                             // (B, T)
+    sums = sums + torch::stack({e.pow(2).sum(), m.sum(), (e.pow(2).sum(-1).sqrt() * fm).sum(), fm.sum()});
   }
-  return {n_entries ? sq / static_cast<double>(n_entries) : 0.0, n_frames ? dist / static_cast<double>(n_frames) : 0.0};
+  return sums;
+}
+
+torch::Tensor pace_loss(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
+                        const torch::Tensor& mask) {
+  return ((root + off - tgt) * mask).pow(2).sum();
+}
+
+torch::Tensor pace_loss_grad(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
+                             const torch::Tensor& mask) {
+  return 2 * ((root + off - tgt) * mask) * mask;
 }
 
 void PaceController::before_model(lf::diffusion::StepState& s) {
@@ -117,20 +131,22 @@ void PaceController::before_model(lf::diffusion::StepState& s) {
            "pace: x_t {} does not match the targets (B, 2, T, 3) = {}", lf::detail::shape_str(s.x_t.sizes().vec()),
            lf::detail::shape_str(targets_.points.sizes().vec()));
   const auto dev = s.x_t.device();
+  to_device(dev);
+  const auto& norm = *norm_d_;
   auto x = s.x_t.clone();                                                         // (B, T, 524)
   const double sa = std::sqrt(s.alpha_bar), s1 = std::sqrt(1.0 - s.alpha_bar);
   const bool have_ref = rigid_ && last_x0_.defined() && last_x0_.sizes() == s.x_t.sizes();
   for (int64_t p : leaders_) {
     auto xl = person(x, p);                                                       // (B, T, 262) view
-    auto tgt = targets_.points.select(1, p).to(dev);                              // (B, T, 3)
-    auto mb = targets_.mask.select(1, p).to(dev);                                 // (B, T, 3) bool
+    auto tgt = points_d_.select(1, p);                                            // (B, T, 3)
+    auto mb = mask_d_.select(1, p);                                               // (B, T, 3) bool
     const int64_t B = tgt.size(0), T = tgt.size(1);
     // Clean values F (denormalised) of the constrained dims, and which dims those are.
     torch::Tensor feat, dims;                                                     // (B, T, 262)
     if (have_ref) {
       // rigid: the previous x0's leader moved so that its root lands on the target (all 22 joints,
       // velocities consistent); constrained: every joint's coordinate c where mask[t, c].
-      auto ref = norm_.denormalize(person(last_x0_, p));
+      auto ref = norm.denormalize(person(last_x0_, p));
       auto off = torch::where(mb, tgt - ref.narrow(-1, 0, kCoords), torch::zeros_like(tgt));
       feat = ref + offset_delta(off, true);
       dims = torch::cat({mb.repeat({1, 1, kJoints}), torch::zeros({B, T, kFeatDim - kJoints * kCoords}, mb.options())},
@@ -140,7 +156,7 @@ void PaceController::before_model(lf::diffusion::StepState& s) {
       feat = torch::cat({tgt, torch::zeros({B, T, kFeatDim - kCoords}, tgt.options())}, -1);
       dims = torch::cat({mb, torch::zeros({B, T, kFeatDim - kCoords}, mb.options())}, -1);
     }
-    auto value = norm_.normalize(feat);                                           // (B, T, 262)
+    auto value = norm.normalize(feat);                                           // (B, T, 262)
     if (cfg_.noised_target) value = value * sa + lf::randn({B, T, kFeatDim}, gen_, dev) * s1;  // q_sample at t
     xl.copy_(torch::where(dims, value, xl));
   }
@@ -155,17 +171,20 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
     return;
   }
   const auto dev = s.x0.device();
-  auto std_all = norm_.std().to(dev, torch::kFloat32);
-  auto [mse_before, dist_before] = errors(s.x0);
+  to_device(dev);
+  const auto& norm = *norm_d_;
+  auto std_all = norm.std().to(torch::kFloat32);                                  // (262)
+  auto sums_before = error_sums(s.x0);                                            // (4)
   auto x0 = s.x0.clone();                                                         // (B, T, 524)
   for (int64_t p : leaders_) {
     auto xl = person(x0, p);                                                      // (B, T, 262) view
-    auto root = norm_.denormalize(xl).narrow(-1, 0, kCoords).detach();            // (B, T, 3)
-    auto tgt = targets_.points.select(1, p).to(dev);
-    auto mf = targets_.mask.select(1, p).to(dev).to(torch::kFloat32);
+    auto root = norm.denormalize(xl).narrow(-1, 0, kCoords).detach();             // (B, T, 3)
+    auto tgt = points_d_.select(1, p);
+    auto mf = mask_d_.select(1, p).to(torch::kFloat32);
     torch::Tensor off_final;
     {
-      torch::AutoGradMode enable(true);
+      // The loss is quadratic: its gradient is fed to the optimiser directly, no graph per iteration.
+      torch::NoGradGuard no_grad;
       auto off = torch::zeros_like(root).requires_grad_(true);                   // (B, T, 3) metres
       std::unique_ptr<torch::optim::Optimizer> opt;
       if (cfg_.optimizer == "sgd") {
@@ -174,10 +193,7 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
         opt = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{off}, torch::optim::AdamOptions(cfg_.opt_lr));
       }
       for (int64_t i = 0; i < cfg_.opt_iters; ++i) {
-        opt->zero_grad();
-        // Per-frame squared root error summed over constrained frames and coordinates.
-        auto loss = ((root + off - tgt) * mf).pow(2).sum();
-        loss.backward();
+        off.mutable_grad() = pace_loss_grad(root, off, tgt, mf);
         opt->step();
       }
       off_final = off.detach();
@@ -190,13 +206,16 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   }
   s.x0 = x0;
   last_x0_ = x0;
-  auto [mse_after, dist_after] = errors(s.x0);
+  // (2, 4) -> host: the step's only synchronisation.
+  auto sums = torch::stack({sums_before, error_sums(s.x0)}).to(torch::kCPU, torch::kFloat64);
+  auto a = sums.accessor<double, 2>();
+  auto mean = [](double num, double den) { return den > 0 ? num / den : 0.0; };
   auto& st = stats_for(s);
   st.optimised = true;
-  st.loss_before = mse_before;
-  st.loss_after = mse_after;
-  st.traj_err_before_m = dist_before;
-  st.traj_err_after_m = dist_after;
+  st.loss_before = mean(a[0][0], a[0][1]);
+  st.loss_after = mean(a[1][0], a[1][1]);
+  st.traj_err_before_m = mean(a[0][2], a[0][3]);
+  st.traj_err_after_m = mean(a[1][2], a[1][3]);
 }
 
 }  // namespace lf::guidance

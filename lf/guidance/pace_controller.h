@@ -9,6 +9,8 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "lf/diffusion/sampler.h"
@@ -32,6 +34,14 @@ std::vector<int64_t> leader_persons(const std::string& leader);
 /// frame t (t < T-1; velocity_t = p[t+1] - p[t]). Differentiable; every other dim is 0.
 torch::Tensor offset_delta(const torch::Tensor& offset, bool rigid);
 
+/// The x0 optimisation's loss, Σ ((root + off − tgt) · mask)² over (B, T, 3), and its gradient
+/// in `off`, 2 ((root + off − tgt) · mask) · mask, which the optimiser is fed directly (no autograd
+/// graph per iteration). All (B, T, 3); mask float 0/1.
+torch::Tensor pace_loss(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
+                        const torch::Tensor& mask);
+torch::Tensor pace_loss_grad(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
+                             const torch::Tensor& mask);
+
 class PaceController : public lf::diffusion::StepHook {
  public:
   /// timestep_map: the sampling schedule's respaced k -> original t; diffusion_steps: training T;
@@ -49,8 +59,15 @@ class PaceController : public lf::diffusion::StepHook {
  private:
   bool in_window(int64_t k) const;
   StepStats& stats_for(const lf::diffusion::StepState& s);
-  /// Mean squared root error (m²) and mean root distance (m) over constrained entries / frames.
-  std::pair<double, double> errors(const torch::Tensor& x0) const;
+  /// Copies the normaliser and the targets to device d (once per device).
+  void to_device(torch::Device d);
+  /// On x0's device, (4): Σ squared root error (m²), constrained entries, Σ root distance (m),
+  /// constrained frames — read on the host once per step (one synchronisation).
+  torch::Tensor error_sums(const torch::Tensor& x0) const;
+
+  std::optional<torch::Device> device_;   ///< where norm_d_ / points_d_ / mask_d_ live
+  std::optional<lf::motion::Normalizer> norm_d_;
+  torch::Tensor points_d_, mask_d_;       ///< targets_ on device_: (B, 2, T, 3) float32 / bool
 
   PaceControllerConfig cfg_;
   PaceTargets targets_;

@@ -39,6 +39,13 @@ Normalizer Normalizer::from_files(const std::string& mean_npy, const std::string
   return Normalizer(io::read_npy(mean_npy, {kFeatDim}), io::read_npy(std_npy, {kFeatDim}));
 }
 
+Normalizer Normalizer::to(torch::Device device) const {
+  Normalizer n = *this;
+  n.mean_ = mean_.to(device);
+  n.std_ = std_.to(device);
+  return n;
+}
+
 torch::Tensor Normalizer::normalize(const torch::Tensor& x) const {
   auto v = per_person(x, "normalize");
   auto opts = x.options();

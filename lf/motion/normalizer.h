@@ -20,6 +20,10 @@ class Normalizer {
   torch::Tensor normalize(const torch::Tensor& x) const;
   torch::Tensor denormalize(const torch::Tensor& x) const;
 
+  /// The same normaliser with mean/std on `device` (normalize/denormalize then copy nothing to
+  /// the device: each copy from the host is a synchronisation on CUDA).
+  Normalizer to(torch::Device device) const;
+
   const torch::Tensor& mean() const { return mean_; }  ///< (262)
   const torch::Tensor& std() const { return std_; }    ///< (262)
 

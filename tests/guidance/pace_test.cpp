@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -59,6 +60,23 @@ TEST(OffsetDelta, RigidMovesAllJointsAndKeepsVelocitiesConsistent) {
   auto root_only = offset_delta(off, /*rigid=*/false);
   EXPECT_TRUE(torch::equal(root_only.narrow(-1, 0, 3), off));
   EXPECT_EQ(root_only.narrow(-1, 3, kFeatDim - 3).abs().sum().item<double>(), 0.0);
+}
+
+TEST(PaceLoss, GradientIsAutogradsAndSgdConvergesGeometrically) {
+  auto gen = lf::make_generator(3);
+  auto root = lf::randn({2, 9, 3}, gen), tgt = lf::randn({2, 9, 3}, gen), off0 = lf::randn({2, 9, 3}, gen);
+  auto mask = (lf::rand({2, 9, 3}, gen) > 0.3).to(torch::kFloat32);
+  auto off = off0.clone().requires_grad_(true);
+  pace_loss(root, off, tgt, mask).backward();
+  EXPECT_TRUE(lf::test::AllClose(pace_loss_grad(root, off0, tgt, mask), off.grad(), 1e-6));
+  // The controller feeds this gradient to SGD: the constrained residual shrinks by |1 - 2 lr| per
+  // iteration, unconstrained entries never move.
+  const double lr = 0.4;
+  auto o = torch::zeros_like(root);
+  for (int i = 0; i < 3; ++i) o = o - lr * pace_loss_grad(root, o, tgt, mask);
+  const double shrink = std::pow(1 - 2 * lr, 3);
+  EXPECT_TRUE(lf::test::AllClose((root + o - tgt) * mask, (root - tgt) * mask * shrink, 1e-5));
+  EXPECT_EQ((o * (1 - mask)).abs().max().item<double>(), 0.0);
 }
 
 TEST(Window, FractionOfDdim50IsTheMidStage) {
@@ -287,6 +305,17 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   EXPECT_TRUE(torch::equal(s.x0, out));
   ASSERT_EQ(a.stats().size(), 1u);
   EXPECT_EQ(a.stats()[0].collision_frames_before, kFrames);
+  // A batch is optimised at once but each sample as if alone; a sample without collision (the
+  // follower 3 m away) is left bit for bit.
+  auto far = offset_delta(torch::full({kFrames, 3}, 3.0) * torch::tensor({1.0F, 0.0F, 0.0F}), true);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + far)).unsqueeze(0);  // (1, T, 524)
+  AdapterResult rb;
+  auto out_b = a.adapt(torch::cat({x0, x_far}, 0), &rb);                              // (2, T, 524)
+  EXPECT_TRUE(lf::test::AllClose(out_b.narrow(0, 0, 1), out, 1e-6));
+  EXPECT_TRUE(torch::equal(out_b[1], x_far[0]));
+  EXPECT_EQ(rb.collision_frames_before, r.collision_frames_before);
+  EXPECT_EQ(rb.collision_frames_after, r.collision_frames_after);
+  EXPECT_NEAR(rb.loss_after, r.loss_after, 1e-4 * std::max(1.0, r.loss_after));
 }
 
 }  // namespace

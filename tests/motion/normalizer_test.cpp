@@ -2,6 +2,8 @@
 // denormalize with the golden MotionNormalizer().backward output.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "lf/core/error.h"
 #include "lf/io/npy.h"
 #include "lf/motion/features.h"
@@ -37,6 +39,16 @@ TEST(Normalizer, RoundTripOnRealStats) {
   EXPECT_TRUE(AllClose(n.normalize(n.mean()), torch::zeros({262}), 0));
   // float64 input stays float64
   EXPECT_EQ(n.denormalize(z.to(torch::kFloat64)).scalar_type(), torch::kFloat64);
+  // to(device): the same statistics there (on a CUDA build with a GPU, also on the GPU).
+  std::vector<torch::Device> devices{torch::kCPU};
+  if (torch::cuda::is_available()) devices.emplace_back(torch::kCUDA);
+  for (auto d : devices) {
+    auto nd = n.to(d);
+    EXPECT_EQ(nd.mean().device(), d);
+    EXPECT_EQ(nd.std().device(), d);
+    EXPECT_TRUE(AllClose(nd.denormalize(z.to(d)).cpu(), n.denormalize(z), 1e-6));
+    EXPECT_TRUE(AllClose(nd.normalize(x.to(d)).cpu(), z, 1e-6));
+  }
 }
 
 TEST(Normalizer, DenormalizeMatchesUpstreamBackward) {
