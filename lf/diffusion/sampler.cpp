@@ -13,11 +13,13 @@ torch::Tensor entry_f32(const torch::Tensor& table, int64_t k) {
   return table[k].to(torch::kFloat32);
 }
 
-/// A 0-dim float32 coefficient as a (1, ..., 1) tensor of x's rank, dtype and device (never a CPU
-/// scalar operand, so no backend turns a division into a reciprocal multiplication).
+/// A 0-dim float32 CPU coefficient as a (1, ..., 1) tensor of x's rank, dtype and device (never a
+/// CPU scalar operand, so no backend turns a division into a reciprocal multiplication). Filled on
+/// the device from the value: a host-to-device copy would synchronise every step on CUDA.
 torch::Tensor like(const torch::Tensor& c, const torch::Tensor& x) {
   std::vector<int64_t> ones(static_cast<size_t>(x.dim()), 1);
-  return c.reshape(ones).to(x.device(), x.scalar_type());
+  return torch::full(ones, c.item<float>(), torch::TensorOptions().dtype(torch::kFloat32).device(x.device()))
+      .to(x.scalar_type());
 }
 
 /// ddim_sample: eps = (sqrt(1/abar) x - x0) / sqrt(1/abar - 1);
