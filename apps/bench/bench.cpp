@@ -5,8 +5,9 @@
 // One denoiser call is timed at batch 2*B (the doubled classifier-free-guidance batch), the text
 // encoder at batch B, and optionally a whole DDIM sample of --sample-steps steps. With
 // --guidance 1 the same sample (same noise) is run again with the default Leader–Follower
-// guidance (Pace Controller + adapter, leader 1 on a 1 m circle) and the time inside each term is
-// measured. Weights are random (speed does not depend on them). Prints one JSON object
+// guidance (Pace Controller + adapter, leader 1 on a 1 m circle) twice: once with a synchronising
+// timer around each term (pace_s, adapter_s, guided_timed_sample_s), once without
+// (guided_sample_s, the time a user sees). Weights are random (speed does not depend on them). Prints one JSON object
 // (docs/benchmarks.md).
 #include <torch/torch.h>
 
@@ -153,10 +154,21 @@ int main(int argc, char** argv) {
         lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
         std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), lf::guidance::circle(1.0, f.frames));
         auto sched = lf::diffusion::sampling_schedule(dc);
-        lf::guidance::GuidanceChain chain(gc, trajs, B, norm, sched.timestep_map, dc.diffusion_steps, 1);
-        TimedHook pace(chain.pace(), dev), adapter(chain.adapter(), dev);
+        auto make_chain = [&] {
+          return lf::guidance::GuidanceChain(gc, trajs, B, norm, sched.timestep_map, dc.diffusion_steps, 1);
+        };
+        // First with a synchronising timer around each term (the breakdown; also warms up), then
+        // the same sample again without the timers: the guided time users see.
+        auto timed_chain = make_chain();
+        TimedHook pace(timed_chain.pace(), dev), adapter(timed_chain.adapter(), dev);
         lf::diffusion::SampleOptions opt;
         opt.hooks = {&pace, &adapter};
+        tm.reset();
+        pipe.sample(c, xT, dc, opt, &gen);
+        sync(dev);
+        const double timed = tm.seconds();
+        auto chain = make_chain();
+        opt.hooks = {&chain};
         tm.reset();
         auto g = pipe.sample(c, xT, dc, opt, &gen);
         sync(dev);
@@ -164,6 +176,7 @@ int main(int argc, char** argv) {
         int64_t coll = 0;
         for (const auto& st : chain.stats()) coll += st.collision_frames_before;
         j.set("guided_sample_s", guided);
+        j.set("guided_timed_sample_s", timed);
         j.set("pace_s", pace.seconds);
         j.set("adapter_s", adapter.seconds);
         j.set("adapter_collision_frames", coll);
