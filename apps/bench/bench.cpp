@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
         auto chain = make_chain();
         opt.hooks = {&chain};
         tm.reset();
-        auto g = pipe.sample(c, xT, dc, opt, &gen);
+        pipe.sample(c, xT, dc, opt, &gen);
         sync(dev);
         const double guided = tm.seconds();
         int64_t coll = 0;
