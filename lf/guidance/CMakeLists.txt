@@ -5,6 +5,7 @@ lf_add_library(guidance
     chain.cpp
     config.cpp
     ksa_losses.cpp
+    ksa_objective.cpp
     pace_controller.cpp
     shapes.cpp
     trajectory.cpp

@@ -7,6 +7,7 @@
 #include "lf/core/error.h"
 #include "lf/guidance/capsule.h"
 #include "lf/guidance/ksa_losses.h"
+#include "lf/guidance/ksa_objective.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/motion/features.h"
 
@@ -82,21 +83,21 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) con
   auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;        // (B, T, 3)
   auto horiz = torch::ones({kCoords}, dir.options());
   horiz[1] = 0;
+  auto hc = horiz * cf;                                                           // (B, T, 3) free entries
   torch::Tensor off_final, loss_before, loss_after;                               // () each
   {
-    torch::AutoGradMode enable(true);
+    // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
+    torch::NoGradGuard no_grad;
+    RigidOffsetObjective objective(ja, jb, colliding, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity});
     auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
     torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
-    auto offset = [&]() { return push + var * horiz * cf; };
-    loss_before = loss(ja, jb + offset().unsqueeze(-2), colliding, caps).detach();
+    loss_before = loss(ja, jb + push.unsqueeze(-2), colliding, caps);
     for (int64_t i = 0; i < cfg_.iters; ++i) {
-      opt.zero_grad();
-      auto l = loss(ja, jb + offset().unsqueeze(-2), colliding, caps);
-      l.backward();
+      var.mutable_grad() = objective.grad(push + var * hc) * hc;
       opt.step();
     }
-    off_final = offset().detach();
-    loss_after = loss(ja, jb + off_final.unsqueeze(-2), colliding, caps).detach();
+    off_final = push + var.detach() * hc;
+    loss_after = loss(ja, jb + off_final.unsqueeze(-2), colliding, caps);
   }
   auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
   fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);

@@ -2,23 +2,21 @@
 #include "lf/guidance/capsule.h"
 
 #include <string>
+#include <tuple>
 
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
+#include "lf/guidance/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
 
-/// Shape for error messages ("undefined" for an undefined tensor).
 /// Squared-length threshold (m²) below which a segment is treated as a point.
 constexpr double kDegenerateLen2 = 1e-12;
 /// |d1×d2|² <= kParallelRel · |d1|²|d2|² counts as parallel (then s = 0, Ericson's choice).
 constexpr double kParallelRel = 1e-10;
-/// Added under the square root of the distance so its gradient stays finite at d = 0.
-constexpr double kSqrtEps = 1e-12;
 constexpr double kMaxRadius = 1.0;
-
-torch::Tensor dot3(const torch::Tensor& a, const torch::Tensor& b) { return (a * b).sum(-1); }
+using detail::dot3;
 
 }  // namespace
 
@@ -48,6 +46,38 @@ torch::Tensor CapsuleConfig::bone_radii() const {
   return torch::tensor(r, torch::kFloat64);  // (21)
 }
 
+SegmentPairs::SegmentPairs(const torch::Tensor& d1, const torch::Tensor& d2) {
+  torch::NoGradGuard no_grad;
+  a_ = dot3(d1, d1);  // (...)
+  e_ = dot3(d2, d2);
+  b_ = dot3(d1, d2);
+  a_deg_ = a_ <= kDegenerateLen2;
+  e_deg_ = e_ <= kDegenerateLen2;
+  a_safe_ = a_.clamp_min(kDegenerateLen2);
+  e_safe_ = e_.clamp_min(kDegenerateLen2);
+  auto denom = a_ * e_ - b_ * b_;  // >= 0, = |d1×d2|²
+  parallel_ = denom <= kParallelRel * a_ * e_;
+  denom_safe_ = denom.clamp_min(kDegenerateLen2 * kDegenerateLen2);
+}
+
+std::pair<torch::Tensor, torch::Tensor> SegmentPairs::closest(const torch::Tensor& c, const torch::Tensor& f) const {
+  torch::NoGradGuard no_grad;
+  auto s_gen = torch::where(parallel_, torch::zeros_like(denom_safe_), ((b_ * f - c * e_) / denom_safe_).clamp(0, 1));
+  auto t_gen = (b_ * s_gen + f) / e_safe_;
+  auto s_t0 = (-c / a_safe_).clamp(0, 1);       // best s when t is clamped to 0
+  auto s_t1 = ((b_ - c) / a_safe_).clamp(0, 1);  // best s when t is clamped to 1
+  auto s = torch::where(t_gen < 0, s_t0, torch::where(t_gen > 1, s_t1, s_gen));
+  auto t = t_gen.clamp(0, 1);
+  // First segment a point: s = 0, t = projection of p0 onto q.
+  auto t_pt = (f / e_safe_).clamp(0, 1);
+  s = torch::where(a_deg_, torch::zeros_like(s), s);
+  t = torch::where(a_deg_, t_pt, t);
+  // Second segment a point (also covers both): t = 0, s = projection of q0 onto p.
+  s = torch::where(e_deg_, torch::where(a_deg_, torch::zeros_like(s), s_t0), s);
+  t = torch::where(e_deg_, torch::zeros_like(t), t);
+  return {s, t};
+}
+
 torch::Tensor segment_distance(const torch::Tensor& p0, const torch::Tensor& p1, const torch::Tensor& q0,
                                const torch::Tensor& q1) {
   for (const auto* t : {&p0, &p1, &q0, &q1})
@@ -60,31 +90,12 @@ torch::Tensor segment_distance(const torch::Tensor& p0, const torch::Tensor& p1,
     auto d1 = p1.detach() - P0;  // (..., 3)
     auto d2 = q1.detach() - Q0;
     auto r = P0 - Q0;
-    auto a = dot3(d1, d1), e = dot3(d2, d2), b = dot3(d1, d2);  // (...)
-    auto c = dot3(d1, r), f = dot3(d2, r);
-    auto a_deg = a <= kDegenerateLen2, e_deg = e <= kDegenerateLen2;
-    auto a_safe = a.clamp_min(kDegenerateLen2), e_safe = e.clamp_min(kDegenerateLen2);
-    auto denom = a * e - b * b;  // >= 0, = |d1×d2|²
-    auto parallel = denom <= kParallelRel * a * e;
-    auto s_gen = torch::where(parallel, torch::zeros_like(denom),
-                              ((b * f - c * e) / denom.clamp_min(kDegenerateLen2 * kDegenerateLen2)).clamp(0, 1));
-    auto t_gen = (b * s_gen + f) / e_safe;
-    auto s_t0 = (-c / a_safe).clamp(0, 1);       // best s when t is clamped to 0
-    auto s_t1 = ((b - c) / a_safe).clamp(0, 1);  // best s when t is clamped to 1
-    s = torch::where(t_gen < 0, s_t0, torch::where(t_gen > 1, s_t1, s_gen));
-    t = t_gen.clamp(0, 1);
-    // First segment a point: s = 0, t = projection of p0 onto q.
-    auto t_pt = (f / e_safe).clamp(0, 1);
-    s = torch::where(a_deg, torch::zeros_like(s), s);
-    t = torch::where(a_deg, t_pt, t);
-    // Second segment a point (also covers both): t = 0, s = projection of q0 onto p.
-    s = torch::where(e_deg, torch::where(a_deg, torch::zeros_like(s), s_t0), s);
-    t = torch::where(e_deg, torch::zeros_like(t), t);
+    std::tie(s, t) = SegmentPairs(d1, d2).closest(dot3(d1, r), dot3(d2, r));
   }
   auto cp = p0 + s.unsqueeze(-1) * (p1 - p0);  // (..., 3)
   auto cq = q0 + t.unsqueeze(-1) * (q1 - q0);
   auto diff = cp - cq;
-  return (dot3(diff, diff) + kSqrtEps).sqrt();  // (...)
+  return detail::safe_norm(diff);  // (...)
 }
 
 void check_joints(const torch::Tensor& joints, const char* what) {

@@ -8,6 +8,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "lf/core/config.h"
@@ -51,6 +52,20 @@ struct CapsuleConfig : lf::Config {
 /// sqrt (sqrt(d² + 1e-12)) keeps it finite at contact. Differentiable in every input.
 torch::Tensor segment_distance(const torch::Tensor& p0, const torch::Tensor& p1, const torch::Tensor& q0,
                                const torch::Tensor& q1);
+
+/// The closest-point problem of segment pairs p0 + s·d1, q0 + t·d2 split into what depends on the
+/// directions only (built once) and what depends on r = p0 − q0 (closest()): a rigid translation of
+/// either side changes r only, so an optimiser over translations redoes only the second part.
+/// No autograd; tensors (..., 3) broadcastable.
+class SegmentPairs {
+ public:
+  SegmentPairs(const torch::Tensor& d1, const torch::Tensor& d2);
+  /// The closest parameters (s, t) in [0, 1]² (each (...)) for c = d1·r and f = d2·r (...), r = p0 − q0.
+  std::pair<torch::Tensor, torch::Tensor> closest(const torch::Tensor& c, const torch::Tensor& f) const;
+
+ private:
+  torch::Tensor a_, b_, e_, a_safe_, e_safe_, denom_safe_, parallel_, a_deg_, e_deg_;  // (...)
+};
 
 /// The capsules of a CapsuleConfig as tensors on one device: built once, so that repeated queries
 /// (the adapter's optimiser loop) copy nothing from the host.

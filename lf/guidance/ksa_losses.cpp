@@ -5,15 +5,12 @@
 
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
+#include "lf/guidance/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
 
-/// Shape for error messages ("undefined" for an undefined tensor).
-/// Added under the square root of a norm so its gradient stays finite at 0.
-constexpr double kNormEps = 1e-12;
-
-torch::Tensor safe_norm(const torch::Tensor& v) { return ((v * v).sum(-1) + kNormEps).sqrt(); }  // (..., 3) -> (...)
+using detail::safe_norm;
 
 void check_pair(const torch::Tensor& a, const torch::Tensor& b, const char* what) {
   check_joints(a, what);

@@ -9,6 +9,7 @@
 #include "lf/core/error.h"
 #include "lf/guidance/capsule.h"
 #include "lf/guidance/ksa_losses.h"
+#include "lf/guidance/ksa_objective.h"
 #include "lf/io/npy.h"
 #include "tests/support/testing.h"
 
@@ -234,4 +235,62 @@ TEST(KsaLosses, VelocitySimilarityValuesAndGradient) {
   auto b = a + 0.02 * torch::randn_like(a);
   auto f = [&](const torch::Tensor& y) { return lg::velocity_similarity_loss(y[0], y[1]); };
   EXPECT_LT(lf::test::gradcheck_error(f, torch::stack({a, b})), 1e-5);
+}
+
+// --------------------------------------------- the adapter objective's closed-form gradient
+
+TEST_F(PenetrationTest, RigidOffsetGradientIsAutogradsOfTheThreeLosses) {
+  torch::manual_seed(5);
+  constexpr int64_t kT = 8;
+  auto ja = pose_.index({Slice(0, kT)}).unsqueeze(0).repeat({2, 1, 1, 1});         // (2, T, 22, 3)
+  auto jb = ja + v3(0.2, 0, 0.05) + 0.02 * torch::randn_like(ja);                  // overlapping
+  jb[1] = jb[1] + v3(0.1, 0, -0.1);
+  auto frames = torch::tensor({{true, true, false, true, true, true, true, false},
+                               {true, true, true, true, false, true, true, true}});  // (2, T)
+  lg::CapsuleSet caps(lg::CapsuleConfig{}, ja.device(), ja.scalar_type());
+  const lg::KsaWeights w{0.25, 0.03, 0.7};
+  lg::RigidOffsetObjective objective(ja, jb, frames, caps, w);
+  auto loss = [&](const torch::Tensor& o) {  // the adapter's S(o), through autograd
+    auto b = jb + o.unsqueeze(-2);
+    return lg::joint_hinge_loss(ja, b, w.delta, frames) + lg::capsule_hinge_loss(ja, b, caps, w.capsule_margin, frames) +
+           w.lambda_velocity * lg::velocity_similarity_loss(ja, b, frames);
+  };
+  for (int trial = 0; trial < 3; ++trial) {
+    auto o = (0.05 * trial * torch::randn({2, kT, 3}, torch::kFloat64)).requires_grad_(true);
+    auto l = loss(o);
+    ASSERT_GT(lg::capsule_hinge_loss(ja, jb + o.detach().unsqueeze(-2), caps, w.capsule_margin, frames).item<double>(), 0);
+    auto g_auto = torch::autograd::grad({l}, {o})[0];
+    auto g = objective.grad(o.detach());
+    EXPECT_LT((g - g_auto).abs().max().item<double>(), 1e-9 * std::max(1.0, g_auto.abs().max().item<double>()))
+        << "trial " << trial;
+    // Frames off in the mask get no joint/capsule gradient: frame 2 of sample 0 has both
+    // neighbouring velocities off too (frame 2 off), so its gradient is exactly 0.
+    EXPECT_EQ(g[0][2].abs().max().item<double>(), 0.0);
+  }
+  // λ = 0 drops the velocity term: the gradient is that of the two hinges only.
+  lg::RigidOffsetObjective hinges(ja, jb, frames, caps, {w.delta, w.capsule_margin, 0.0});
+  auto o = torch::zeros({2, kT, 3}, torch::kFloat64).requires_grad_(true);
+  auto b = jb + o.unsqueeze(-2);
+  auto l = lg::joint_hinge_loss(ja, b, w.delta, frames) + lg::capsule_hinge_loss(ja, b, caps, w.capsule_margin, frames);
+  EXPECT_LT((hinges.grad(o.detach()) - torch::autograd::grad({l}, {o})[0]).abs().max().item<double>(), 1e-9);
+  EXPECT_THROW(objective.grad(torch::zeros({2, kT - 1, 3}, torch::kFloat64)), lf::Error);
+  EXPECT_THROW(lg::RigidOffsetObjective(ja, jb, frames.narrow(1, 0, 4), caps, w), lf::Error);
+}
+
+TEST(SegmentDistance, SegmentPairsGiveTheClosestPointsOfSegmentDistance) {
+  // closest() on c = d1·r, f = d2·r reproduces segment_distance's parameters: the distance of the
+  // closest points equals segment_distance (which is sqrt(d² + 1e-12)), for the special cases and
+  // random segments.
+  torch::manual_seed(6);
+  std::vector<Seg4> cases = special_cases();
+  for (int i = 0; i < 20; ++i)
+    cases.push_back({torch::randn({3}, torch::kFloat64), torch::randn({3}, torch::kFloat64),
+                     torch::randn({3}, torch::kFloat64), torch::randn({3}, torch::kFloat64)});
+  for (const auto& c : cases) {
+    auto d1 = c.p1 - c.p0, d2 = c.q1 - c.q0, r = c.p0 - c.q0;
+    auto st = lg::SegmentPairs(d1, d2).closest((d1 * r).sum(-1), (d2 * r).sum(-1));
+    auto dist = ((c.p0 + st.first * d1) - (c.q0 + st.second * d2)).norm(2, -1).item<double>();
+    EXPECT_NEAR(std::sqrt(dist * dist + 1e-12), lg::segment_distance(c.p0, c.p1, c.q0, c.q1).item<double>(), 1e-12);
+    EXPECT_NEAR(dist, brute_distance(c.p0, c.p1, c.q0, c.q1), 1e-6);
+  }
 }
