@@ -6,7 +6,7 @@
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
 #include "lf/data/bvh_export.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/io/yaml_config.h"
 #include "lf/render/plot.h"
@@ -84,8 +84,8 @@ int cmd_render(int argc, char** argv) {
   }
   int64_t colliding = 0;
   if (P == 2 && !a.has("no-collisions")) {
-    auto pen = guidance::penetration(src.joints[0].to(torch::kFloat64), src.joints[1].to(torch::kFloat64),
-                                     guidance::CapsuleConfig{});
+    auto pen = motion::penetration(src.joints[0].to(torch::kFloat64), src.joints[1].to(torch::kFloat64),
+                                     motion::CapsuleConfig{});
     in.colliding = pen.colliding;  // (T) bool
     colliding = pen.colliding.sum().item<int64_t>();
   }

@@ -57,7 +57,7 @@ io::Json mean_json(const std::vector<io::Json>& v) {
 }  // namespace
 
 io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
-                      const guidance::CapsuleConfig& capsules, double fps) {
+                      const motion::CapsuleConfig& capsules, double fps) {
   LF_CHECK(joints.defined() && joints.dim() == 4 && joints.size(0) == kPersons &&
                joints.size(2) == motion::kNumJoints && joints.size(3) == 3,
            "pair_metrics: joints: got {}, expected (2, T, 22, 3)",
@@ -85,7 +85,7 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
     for (const auto& kv : mean.as_object()) m.set(kv.first, kv.second);
     m.set("leaders", list);
   }
-  const auto pen = guidance::summarize(guidance::penetration(j[0], j[1], capsules));
+  const auto pen = motion::summarize(motion::penetration(j[0], j[1], capsules));
   m.set("frames", T);
   m.set("penetration_frames", pen.penetrating_frames);
   m.set("penetration_ratio", pen.penetrating_ratio);
@@ -102,7 +102,7 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
 }
 
 io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
-                            const guidance::CapsuleConfig& capsules, double fps) {
+                            const motion::CapsuleConfig& capsules, double fps) {
   LF_CHECK(joints.defined() && joints.dim() == 5 && joints.size(0) >= 1,
            "generation_metrics: joints: got {}, expected (N, 2, T, 22, 3)",
            joints.defined() ? detail::shape_str(joints.sizes().vec()) : std::string("undefined"));

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/config.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/io/json.h"
@@ -28,13 +28,13 @@ struct LeaderTarget {
 ///   always: frames, penetration_frames, penetration_ratio, max_penetration_m, mean_penetration_m,
 ///   foot_skating_ratio [p1, p2], bone_length_std_m [p1, p2].
 io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
-                      const guidance::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
+                      const motion::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
 
 /// Metrics of N generated pairs, joints (N, 2, T, 22, 3): pair_metrics of the single sample when
 /// N = 1; otherwise every numeric entry averaged over the samples (lists element-wise, the
 /// per-leader entries per leader) plus "per_sample": [pair_metrics of each].
 io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
-                            const guidance::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
+                            const motion::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
 
 /// The guidance terms' per-step records as a JSON array (term-specific fields only: pace records
 /// carry trajectory errors, adapter records collision counts), plus per-term totals:

@@ -1,7 +1,6 @@
 lf_add_library(guidance
   SOURCES
     adapter.cpp
-    capsule.cpp
     chain.cpp
     config.cpp
     ksa_losses.cpp

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "lf/core/error.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/ksa_objective.h"
 #include "lf/guidance/pace_controller.h"
@@ -45,7 +45,7 @@ void Adapter::to_device(torch::Device d, torch::ScalarType dtype) const {
 }
 
 torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
-                            const CapsuleSet& caps) const {
+                            const motion::CapsuleSet& caps) const {
   // ja, jb (B, T, 22, 3); frames (B, T) bool: frames the joint terms count on.
   auto l_joint = joint_hinge_loss(ja, jb, cfg_.delta, frames) +
                  capsule_hinge_loss(ja, jb, caps, cfg_.capsule_margin, frames);
@@ -65,7 +65,7 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) con
   auto fb = norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim));
   auto ja = lf::motion::positions(fa).detach();                                      // (B, T, 22, 3)
   auto jb = lf::motion::positions(fb).detach();
-  auto pen = penetration(ja, jb, caps);
+  auto pen = motion::penetration(ja, jb, caps);
   auto colliding = pen.colliding;                                                 // (B, T) bool
   r.collision_frames_before = colliding.sum().item<int64_t>();                    // synchronises once
   if (r.collision_frames_before == 0) {
@@ -102,7 +102,7 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) con
   auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
   fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);
   auto jb_new = lf::motion::positions(norm.denormalize(fb_new));
-  auto after = penetration(ja, jb_new, caps).colliding.sum().to(torch::kFloat64);
+  auto after = motion::penetration(ja, jb_new, caps).colliding.sum().to(torch::kFloat64);
   // The pass's second and last synchronisation: (3) -> host.
   auto host = torch::stack({loss_before.to(torch::kFloat64), loss_after.to(torch::kFloat64), after}).to(torch::kCPU);
   auto h = host.accessor<double, 1>();

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lf/diffusion/sampler.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/config.h"
 #include "lf/motion/normalizer.h"
 
@@ -47,7 +47,7 @@ class Adapter : public lf::diffusion::StepHook {
 
  private:
   torch::Tensor loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
-                     const CapsuleSet& caps) const;
+                     const motion::CapsuleSet& caps) const;
   /// The normaliser and capsules (of dtype) on device d, copied once per device.
   void to_device(torch::Device d, torch::ScalarType dtype) const;
 
@@ -58,7 +58,7 @@ class Adapter : public lf::diffusion::StepHook {
   std::vector<StepStats> stats_;
   mutable std::optional<torch::Device> device_;
   mutable std::optional<lf::motion::Normalizer> norm_d_;
-  mutable std::optional<CapsuleSet> caps_d_;
+  mutable std::optional<motion::CapsuleSet> caps_d_;
 };
 
 }  // namespace lf::guidance

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "lf/core/config.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 
 namespace lf::guidance {
 
@@ -46,7 +46,7 @@ struct AdapterConfig : lf::Config {
   int64_t iters = 30;                      ///< optimiser iterations on the follower per run
   double lr = 0.02;                        ///< Adam learning rate (m) on the follower's offsets
   double push_m = 0.05;                    ///< reverse-motion margin added to the penetration depth (m)
-  CapsuleConfig capsules;
+  motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };

@@ -5,16 +5,16 @@
 
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
-#include "lf/guidance/vec3_detail.h"
+#include "lf/motion/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
 
-using detail::safe_norm;
+using motion::vec3::safe_norm;
 
 void check_pair(const torch::Tensor& a, const torch::Tensor& b, const char* what) {
-  check_joints(a, what);
-  check_joints(b, what);
+  motion::check_joints(a, what);
+  motion::check_joints(b, what);
   LF_CHECK(a.sizes() == b.sizes(), "{}: joints_a has shape {} but joints_b has shape {}, expected equal shapes", what,
            shape_of(a), shape_of(b));
 }
@@ -41,17 +41,17 @@ torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tenso
 }
 
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                 const CapsuleConfig& cfg, double margin, const torch::Tensor& frame_mask) {
+                                 const motion::CapsuleConfig& cfg, double margin, const torch::Tensor& frame_mask) {
   check_pair(joints_a, joints_b, "capsule_hinge_loss");
-  return capsule_hinge_loss(joints_a, joints_b, CapsuleSet(cfg, joints_a.device(), joints_a.scalar_type()), margin,
+  return capsule_hinge_loss(joints_a, joints_b, motion::CapsuleSet(cfg, joints_a.device(), joints_a.scalar_type()), margin,
                             frame_mask);
 }
 
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                 const CapsuleSet& caps, double margin, const torch::Tensor& frame_mask) {
+                                 const motion::CapsuleSet& caps, double margin, const torch::Tensor& frame_mask) {
   check_pair(joints_a, joints_b, "capsule_hinge_loss");
   LF_CHECK(margin >= 0, "capsule_hinge_loss: got margin {}, expected >= 0 metres", margin);
-  auto gaps = capsule_gaps(joints_a, joints_b, caps);        // (..., 21, 21) = d - ra - rb
+  auto gaps = motion::capsule_gaps(joints_a, joints_b, caps);        // (..., 21, 21) = d - ra - rb
   auto h = (margin - gaps).clamp_min(0).pow(2).sum({-2, -1});  // (...)
   auto w = frame_weights(frame_mask, h.sizes(), h.options(), "capsule_hinge_loss");
   return (w.defined() ? h * w : h).sum();

@@ -6,7 +6,7 @@
 
 #include <torch/torch.h>
 
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 
 namespace lf::guidance {
 
@@ -25,10 +25,10 @@ torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tenso
 /// Σ_{frames, 21×21 cross pairs} max(0, r_a + r_b + margin − d)², d the segment distance.
 /// joints (..., 22, 3); margin >= 0 metres; frame_mask as in joint_hinge_loss.
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                 const CapsuleConfig& cfg, double margin, const torch::Tensor& frame_mask = {});
+                                 const motion::CapsuleConfig& cfg, double margin, const torch::Tensor& frame_mask = {});
 /// The same with a prebuilt CapsuleSet (on the joints' device, of their dtype).
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                 const CapsuleSet& caps, double margin, const torch::Tensor& frame_mask = {});
+                                 const motion::CapsuleSet& caps, double margin, const torch::Tensor& frame_mask = {});
 
 /// Paper eq. 7 read as the cosine similarity of per-joint velocities:
 ///   L = Σ_{t=1}^{n-1} Σ_{j=1}^{22} v_a(t,j)·v_b(t,j) / (|v_a(t,j)| |v_b(t,j)| + eps),

@@ -6,13 +6,13 @@
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
 #include "lf/guidance/ksa_losses.h"
-#include "lf/guidance/vec3_detail.h"
+#include "lf/motion/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
 
-using detail::dot3;
-using detail::safe_norm;
+using motion::vec3::dot3;
+using motion::vec3::safe_norm;
 
 /// Σ over the point dims `dims` of 2·w·max(0, r − |v|)·v/|v| for difference vectors v (..., 3): the
 /// gradient in o of Σ w·max(0, r − |v|)² when v = const − o (hinge on a distance, r the threshold).
@@ -26,10 +26,10 @@ torch::Tensor hinge_grad(const torch::Tensor& v, const Threshold& thresh, const 
 }  // namespace
 
 RigidOffsetObjective::RigidOffsetObjective(const torch::Tensor& ja, const torch::Tensor& jb,
-                                           const torch::Tensor& frames, const CapsuleSet& caps, const KsaWeights& w)
+                                           const torch::Tensor& frames, const motion::CapsuleSet& caps, const KsaWeights& w)
     : w_(w) {
-  check_joints(ja, "adapter objective: ja");
-  check_joints(jb, "adapter objective: jb");
+  motion::check_joints(ja, "adapter objective: ja");
+  motion::check_joints(jb, "adapter objective: jb");
   LF_CHECK(ja.sizes() == jb.sizes() && ja.dim() >= 3, "adapter objective: got joints {} and {}, expected equal (..., T, 22, 3)",
            shape_of(ja), shape_of(jb));
   tdim_ = ja.dim() - 3;

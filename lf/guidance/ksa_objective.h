@@ -11,7 +11,7 @@
 
 #include <optional>
 
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 
 namespace lf::guidance {
 
@@ -26,7 +26,7 @@ class RigidOffsetObjective {
   /// ja, jb: (..., T, 22, 3) metres (ja fixed, jb moved rigidly per frame); frames: (..., T) bool,
   /// the frames the terms count on; caps on the joints' device, of their dtype.
   RigidOffsetObjective(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
-                       const CapsuleSet& caps, const KsaWeights& w);
+                       const motion::CapsuleSet& caps, const KsaWeights& w);
 
   /// dS/do at offset (..., T, 3) -> (..., T, 3). No autograd.
   torch::Tensor grad(const torch::Tensor& offset) const;
@@ -41,7 +41,7 @@ class RigidOffsetObjective {
   torch::Tensor dir_a_, dir_b_;      // (..., T, 21, 1, 3), (..., T, 1, 21, 3) bone directions
   torch::Tensor c0_, f0_;            // (..., T, 21, 21) dir_a·rel0, dir_b·rel0
   torch::Tensor pair_thresh_;        // (21, 21) radius sum + margin
-  std::optional<SegmentPairs> pairs_;
+  std::optional<motion::SegmentPairs> pairs_;
   torch::Tensor va_, na_, vb0_;      // (..., T-1, 22, 3), (..., T-1, 22), (..., T-1, 22, 3)
   torch::Tensor w_vel_;              // (..., T-1, 1) λ · weight of velocity t
 };

@@ -4,7 +4,7 @@
 // the leader's target trajectory and achieved root path, frames flagged as interpenetrating
 // highlighted (red border + label), a frame counter and the prompt as caption.
 //
-// Input is plain tensors; the caller computes the collision flags (lf::guidance::penetration) and
+// Input is plain tensors; the caller computes the collision flags (lf::motion::penetration) and
 // reads trajectories, so lf::render depends on core, io and motion only. Files are written to a
 // temporary name beside the target and renamed into place. Needs OpenCV (render_available()).
 #pragma once

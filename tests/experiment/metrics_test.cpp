@@ -39,7 +39,7 @@ TEST_F(MetricsTest, FarPairWithOffsetLeader) {
   auto b = a_ + v3(3.0, 0, 0);
   auto joints = torch::stack({a_, b});  // (2, T, 22, 3)
   // Person 2 leads; its target is 0.3 m away (x) for every frame: avg 0.3, 20 cm fails everywhere.
-  auto m = pair_metrics(joints, {target(1, b.select(1, 0), v3(0.3, 0, 0))}, guidance::CapsuleConfig{});
+  auto m = pair_metrics(joints, {target(1, b.select(1, 0), v3(0.3, 0, 0))}, motion::CapsuleConfig{});
   EXPECT_NEAR(m.at("avg_err_m").as_number(), 0.3, 1e-5);
   EXPECT_EQ(m.at("traj_err_50cm").as_number(), 0.0);
   EXPECT_EQ(m.at("traj_err_20cm").as_number(), 1.0);
@@ -57,7 +57,7 @@ TEST_F(MetricsTest, FarPairWithOffsetLeader) {
     EXPECT_NEAR(m.at("bone_length_std_m")[p].as_number(), eval::bone_length_std(a_), 1e-6);
   }
   // No leaders: no trajectory keys.
-  auto plain = pair_metrics(joints, {}, guidance::CapsuleConfig{});
+  auto plain = pair_metrics(joints, {}, motion::CapsuleConfig{});
   EXPECT_FALSE(plain.contains("avg_err_m"));
   EXPECT_FALSE(plain.contains("leaders"));
   EXPECT_TRUE(plain.contains("penetration_frames"));
@@ -66,28 +66,28 @@ TEST_F(MetricsTest, FarPairWithOffsetLeader) {
 TEST_F(MetricsTest, OverlappingPairAndBothLeadersAndSampleMeans) {
   auto near = torch::stack({a_, a_ + v3(0.1, 0, 0)});  // every frame penetrates (thickest bones 0.14 m)
   auto far = torch::stack({a_, a_ + v3(3.0, 0, 0)});
-  auto m = pair_metrics(near, {}, guidance::CapsuleConfig{});
+  auto m = pair_metrics(near, {}, motion::CapsuleConfig{});
   EXPECT_EQ(m.at("penetration_frames").as_int(), kT);
   EXPECT_DOUBLE_EQ(m.at("penetration_ratio").as_number(), 1.0);
   EXPECT_GE(m.at("max_penetration_m").as_number(), 0.18 - 1e-6);
   // Both persons lead: errors 0.1 and 0.5 -> mean 0.3; 50 cm is strict, so 0.5 does not fail it.
   std::vector<LeaderTarget> both = {target(0, a_.select(1, 0), v3(0, 0, 0.1)),
                                     target(1, far[1].select(1, 0), v3(0, 0.5, 0))};
-  auto mb = pair_metrics(far, both, guidance::CapsuleConfig{});
+  auto mb = pair_metrics(far, both, motion::CapsuleConfig{});
   EXPECT_NEAR(mb.at("avg_err_m").as_number(), 0.3, 1e-5);
   EXPECT_NEAR(mb.at("leaders")[0].at("avg_err_m").as_number(), 0.1, 1e-5);
   EXPECT_NEAR(mb.at("leaders")[1].at("avg_err_m").as_number(), 0.5, 1e-5);
   EXPECT_EQ(mb.at("traj_err_20cm").as_number(), 0.5);  // person 2 fails, person 1 does not
   // Two samples (near, far): means over samples, each sample's values kept.
-  auto g = generation_metrics(torch::stack({near, far}), {}, guidance::CapsuleConfig{});
+  auto g = generation_metrics(torch::stack({near, far}), {}, motion::CapsuleConfig{});
   EXPECT_DOUBLE_EQ(g.at("penetration_frames").as_number(), kT / 2.0);
   ASSERT_EQ(g.at("per_sample").as_array().size(), 2u);
   EXPECT_EQ(g.at("per_sample")[1].at("penetration_frames").as_int(), 0);
   // One sample: exactly pair_metrics, no per_sample.
-  auto g1 = generation_metrics(near.unsqueeze(0), {}, guidance::CapsuleConfig{});
+  auto g1 = generation_metrics(near.unsqueeze(0), {}, motion::CapsuleConfig{});
   EXPECT_EQ(g1.dump(), m.dump());
-  EXPECT_THROW(pair_metrics(near.slice(1, 0, 5), both, guidance::CapsuleConfig{}), lf::Error);  // length mismatch
-  EXPECT_THROW(pair_metrics(a_, {}, guidance::CapsuleConfig{}), lf::Error);                     // not a pair
+  EXPECT_THROW(pair_metrics(near.slice(1, 0, 5), both, motion::CapsuleConfig{}), lf::Error);  // length mismatch
+  EXPECT_THROW(pair_metrics(a_, {}, motion::CapsuleConfig{}), lf::Error);                     // not a pair
 }
 
 TEST(GuidanceStats, StepsAndTotals) {

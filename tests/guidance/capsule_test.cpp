@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "lf/core/error.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/ksa_objective.h"
 #include "lf/io/npy.h"
@@ -75,7 +75,7 @@ TEST(SegmentDistance, SpecialCasesMatchBruteForce) {
     p0.push_back(c.p0), p1.push_back(c.p1), q0.push_back(c.q0), q1.push_back(c.q1);
   }
   // Batched over the leading dim in one call.
-  auto d = lg::segment_distance(torch::stack(p0), torch::stack(p1), torch::stack(q0), torch::stack(q1));  // (N)
+  auto d = lf::motion::segment_distance(torch::stack(p0), torch::stack(p1), torch::stack(q0), torch::stack(q1));  // (N)
   ASSERT_EQ(d.sizes(), torch::IntArrayRef({static_cast<int64_t>(cases.size())}));
   const std::vector<double> exact = {1.0, std::sqrt(1.0 + 0.25), 0.3, 0.0, 0.2, 0.0, 0.5, 0.4,
                                      std::sqrt(3.0), std::sqrt(0.81 + 0.64 + 0.49), 0.2};
@@ -91,8 +91,8 @@ TEST(SegmentDistance, RandomMatchBruteForceAndFloat32) {
   torch::manual_seed(0);
   constexpr int64_t kCases = 40;
   auto x = torch::randn({4, kCases, 3}, torch::kFloat64);
-  auto d = lg::segment_distance(x[0], x[1], x[2], x[3]);  // (kCases)
-  auto d32 = lg::segment_distance(x[0].to(torch::kFloat32), x[1].to(torch::kFloat32), x[2].to(torch::kFloat32),
+  auto d = lf::motion::segment_distance(x[0], x[1], x[2], x[3]);  // (kCases)
+  auto d32 = lf::motion::segment_distance(x[0].to(torch::kFloat32), x[1].to(torch::kFloat32), x[2].to(torch::kFloat32),
                                   x[3].to(torch::kFloat32));
   double max_err = 0;
   for (int64_t i = 0; i < kCases; ++i)
@@ -100,33 +100,33 @@ TEST(SegmentDistance, RandomMatchBruteForceAndFloat32) {
   EXPECT_LT(max_err, 1e-4);
   EXPECT_TRUE(lf::test::AllClose(d32.to(torch::kFloat64), d, 1e-5));
   // Broadcasting: one segment against all others.
-  auto db = lg::segment_distance(x[0][0], x[1][0], x[2], x[3]);
+  auto db = lf::motion::segment_distance(x[0][0], x[1][0], x[2], x[3]);
   ASSERT_EQ(db.size(0), kCases);
-  EXPECT_NEAR(db[5].item<double>(), lg::segment_distance(x[0][0], x[1][0], x[2][5], x[3][5]).item<double>(), 1e-12);
+  EXPECT_NEAR(db[5].item<double>(), lf::motion::segment_distance(x[0][0], x[1][0], x[2][5], x[3][5]).item<double>(), 1e-12);
 }
 
 TEST(SegmentDistance, GradientsFiniteAndCorrect) {
   torch::manual_seed(1);
   auto x = torch::randn({4, 6, 3}, torch::kFloat64);
   auto w = torch::rand({6}, torch::kFloat64) + 0.5;
-  auto f = [&](const torch::Tensor& y) { return (lg::segment_distance(y[0], y[1], y[2], y[3]) * w).sum(); };
+  auto f = [&](const torch::Tensor& y) { return (lf::motion::segment_distance(y[0], y[1], y[2], y[3]) * w).sum(); };
   EXPECT_LT(lf::test::gradcheck_error(f, x), 1e-6);
   // Degenerate inputs (parallel, crossing, zero-length) give finite gradients.
   for (const auto& c : special_cases()) {
     auto y = torch::stack({c.p0, c.p1, c.q0, c.q1}).requires_grad_(true);
-    auto g = torch::autograd::grad({lg::segment_distance(y[0], y[1], y[2], y[3])}, {y})[0];
+    auto g = torch::autograd::grad({lf::motion::segment_distance(y[0], y[1], y[2], y[3])}, {y})[0];
     EXPECT_TRUE(torch::isfinite(g).all().item<bool>());
   }
 }
 
 TEST(CapsuleConfig, RadiiAndValidation) {
-  lg::CapsuleConfig cfg;
+  lf::motion::CapsuleConfig cfg;
   auto r = cfg.bone_radii();
   ASSERT_EQ(r.size(0), 21);
-  EXPECT_DOUBLE_EQ(r[lg::kHeadBone].item<double>(), 0.10);
+  EXPECT_DOUBLE_EQ(r[lf::motion::kHeadBone].item<double>(), 0.10);
   cfg.head_radius = 0.12;
-  EXPECT_DOUBLE_EQ(cfg.bone_radii()[lg::kHeadBone].item<double>(), 0.12);
-  EXPECT_EQ(lf::motion::bones()[lg::kHeadBone], lf::motion::Bone(12, 15));
+  EXPECT_DOUBLE_EQ(cfg.bone_radii()[lf::motion::kHeadBone].item<double>(), 0.12);
+  EXPECT_EQ(lf::motion::bones()[lf::motion::kHeadBone], lf::motion::Bone(12, 15));
   cfg.radii.pop_back();
   EXPECT_THROW(cfg.validate(), lf::Error);
 }
@@ -139,43 +139,43 @@ class PenetrationTest : public ::testing::Test {
 TEST_F(PenetrationTest, FarCopyHasNoPenetration) {
   auto a = pose_.index({Slice(0, 30)});  // (30, 22, 3)
   auto b = a + v3(2.0, 0, 0);
-  lg::CapsuleConfig cfg;
-  auto p = lg::penetration(a, b, cfg);
+  lf::motion::CapsuleConfig cfg;
+  auto p = lf::motion::penetration(a, b, cfg);
   ASSERT_EQ(p.depth_per_frame.sizes(), torch::IntArrayRef({30}));
   EXPECT_EQ(p.depth_per_frame.abs().max().item<double>(), 0.0);
   EXPECT_FALSE(p.colliding.any().item<bool>());
-  auto s = lg::summarize(p);
+  auto s = lf::motion::summarize(p);
   EXPECT_EQ(s.frames, 30);
   EXPECT_EQ(s.penetrating_frames, 0);
   EXPECT_EQ(s.max_depth_m, 0.0);
   EXPECT_EQ(lg::capsule_hinge_loss(a, b, cfg, 0.05).item<double>(), 0.0);
   // The gaps themselves: at least 2 m minus the body's x extent minus two radii.
-  EXPECT_GT(lg::capsule_gaps(a, b, cfg).min().item<double>(), 1.0);
+  EXPECT_GT(lf::motion::capsule_gaps(a, b, cfg).min().item<double>(), 1.0);
 }
 
 TEST_F(PenetrationTest, NearCopyPenetratesEveryFrame) {
   auto frame0 = pose_[0].unsqueeze(0).expand({10, 22, 3});
   auto a = torch::cat({frame0, pose_.index({Slice(0, 40)})});  // (50, 22, 3): frame 0 repeated, then the clip
   auto b = a + v3(0.1, 0, 0);
-  lg::CapsuleConfig cfg;
-  auto p = lg::penetration(a, b, cfg);
+  lf::motion::CapsuleConfig cfg;
+  auto p = lf::motion::penetration(a, b, cfg);
   // Each bone is 0.1 m from its own copy, so depth >= 2·0.14 − 0.1 (thickest bone, 0.14 m); <= 0.28.
   EXPECT_TRUE(p.colliding.all().item<bool>());
   EXPECT_GE(p.depth_per_frame.min().item<double>(), 0.18 - 1e-6);
   EXPECT_LE(p.depth_per_frame.max().item<double>(), 0.28);
-  auto s = lg::summarize(p);
+  auto s = lf::motion::summarize(p);
   EXPECT_EQ(s.penetrating_frames, 50);
   EXPECT_DOUBLE_EQ(s.penetrating_ratio, 1.0);
   EXPECT_GE(s.max_depth_m, 0.18 - 1e-6);
   // Batched: the same result with a leading batch dim.
-  auto pb = lg::penetration(torch::stack({a, a + v3(2, 0, 0)}), torch::stack({b, b}), cfg);
+  auto pb = lf::motion::penetration(torch::stack({a, a + v3(2, 0, 0)}), torch::stack({b, b}), cfg);
   EXPECT_TRUE(lf::test::AllClose(pb.depth_per_frame[0], p.depth_per_frame, 1e-12));
   EXPECT_FALSE(pb.colliding[1].any().item<bool>());
 }
 
 TEST_F(PenetrationTest, BadShapesThrow) {
-  lg::CapsuleConfig cfg;
-  EXPECT_THROW(lg::penetration(pose_.index({Slice(), Slice(0, 21)}), pose_, cfg), lf::Error);
+  lf::motion::CapsuleConfig cfg;
+  EXPECT_THROW(lf::motion::penetration(pose_.index({Slice(), Slice(0, 21)}), pose_, cfg), lf::Error);
   EXPECT_THROW(lg::joint_hinge_loss(pose_, pose_.index({Slice(0, 3)}), 0.2), lf::Error);
   EXPECT_THROW(lg::joint_hinge_loss(pose_, pose_, -0.1), lf::Error);
 }
@@ -184,7 +184,7 @@ TEST_F(PenetrationTest, CapsuleHingeGradcheck) {
   torch::manual_seed(2);
   auto a = pose_.index({Slice(0, 2)});
   auto b = a + v3(0.25, 0, 0.05) + 0.02 * torch::randn_like(a);
-  lg::CapsuleConfig cfg;
+  lf::motion::CapsuleConfig cfg;
   auto mask = torch::tensor({1.0, 0.5}, torch::kFloat64);
   auto f = [&](const torch::Tensor& y) { return lg::capsule_hinge_loss(y[0], y[1], cfg, 0.05, mask); };
   auto x = torch::stack({a, b});
@@ -247,7 +247,7 @@ TEST_F(PenetrationTest, RigidOffsetGradientIsAutogradsOfTheThreeLosses) {
   jb[1] = jb[1] + v3(0.1, 0, -0.1);
   auto frames = torch::tensor({{true, true, false, true, true, true, true, false},
                                {true, true, true, true, false, true, true, true}});  // (2, T)
-  lg::CapsuleSet caps(lg::CapsuleConfig{}, ja.device(), ja.scalar_type());
+  lf::motion::CapsuleSet caps(lf::motion::CapsuleConfig{}, ja.device(), ja.scalar_type());
   const lg::KsaWeights w{0.25, 0.03, 0.7};
   lg::RigidOffsetObjective objective(ja, jb, frames, caps, w);
   auto loss = [&](const torch::Tensor& o) {  // the adapter's S(o), through autograd
@@ -288,9 +288,9 @@ TEST(SegmentDistance, SegmentPairsGiveTheClosestPointsOfSegmentDistance) {
                      torch::randn({3}, torch::kFloat64), torch::randn({3}, torch::kFloat64)});
   for (const auto& c : cases) {
     auto d1 = c.p1 - c.p0, d2 = c.q1 - c.q0, r = c.p0 - c.q0;
-    auto st = lg::SegmentPairs(d1, d2).closest((d1 * r).sum(-1), (d2 * r).sum(-1));
+    auto st = lf::motion::SegmentPairs(d1, d2).closest((d1 * r).sum(-1), (d2 * r).sum(-1));
     auto dist = ((c.p0 + st.first * d1) - (c.q0 + st.second * d2)).norm(2, -1).item<double>();
-    EXPECT_NEAR(std::sqrt(dist * dist + 1e-12), lg::segment_distance(c.p0, c.p1, c.q0, c.q1).item<double>(), 1e-12);
+    EXPECT_NEAR(std::sqrt(dist * dist + 1e-12), lf::motion::segment_distance(c.p0, c.p1, c.q0, c.q1).item<double>(), 1e-12);
     EXPECT_NEAR(dist, brute_distance(c.p0, c.p1, c.q0, c.q1), 1e-6);
   }
 }

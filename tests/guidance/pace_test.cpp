@@ -19,7 +19,7 @@
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/eval/control_metrics.h"
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 #include "lf/guidance/chain.h"
 #include "lf/guidance/shapes.h"
 #include "lf/io/checkpoint.h"

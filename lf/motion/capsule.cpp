@@ -1,14 +1,14 @@
 // lf/guidance/capsule.cpp — capsule radii, segment–segment distance, two-person penetration.
-#include "lf/guidance/capsule.h"
+#include "lf/motion/capsule.h"
 
 #include <string>
 #include <tuple>
 
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
-#include "lf/guidance/vec3_detail.h"
+#include "lf/motion/vec3_detail.h"
 
-namespace lf::guidance {
+namespace lf::motion {
 namespace {
 
 /// Squared-length threshold (m²) below which a segment is treated as a point.
@@ -16,7 +16,7 @@ constexpr double kDegenerateLen2 = 1e-12;
 /// |d1×d2|² <= kParallelRel · |d1|²|d2|² counts as parallel (then s = 0, Ericson's choice).
 constexpr double kParallelRel = 1e-10;
 constexpr double kMaxRadius = 1.0;
-using detail::dot3;
+using vec3::dot3;
 
 }  // namespace
 
@@ -95,7 +95,7 @@ torch::Tensor segment_distance(const torch::Tensor& p0, const torch::Tensor& p1,
   auto cp = p0 + s.unsqueeze(-1) * (p1 - p0);  // (..., 3)
   auto cq = q0 + t.unsqueeze(-1) * (q1 - q0);
   auto diff = cp - cq;
-  return detail::safe_norm(diff);  // (...)
+  return vec3::safe_norm(diff);  // (...)
 }
 
 void check_joints(const torch::Tensor& joints, const char* what) {
@@ -161,4 +161,4 @@ PenetrationSummary summarize(const Penetration& p) {
   return s;
 }
 
-}  // namespace lf::guidance
+}  // namespace lf::motion

@@ -1,8 +1,9 @@
-// lf/guidance/capsule.h — mesh-free collision geometry for two SMPL-22 skeletons (issue 4 §3):
+// lf/motion/capsule.h — mesh-free collision geometry for two SMPL-22 skeletons (issue 4 §3):
 // every one of the 21 bones of lf::motion::bones() is a capsule (segment parent→child joint plus a
 // per-bone radius), a closed-form differentiable segment–segment distance, and the per-frame
 // two-person penetration depth / indicator that drives the Kinematic Synchronization Adapter and
-// the "penetration frames" metric (peers.md §3 recommendation; replaces the paper's SMPL domains).
+// the "penetration frames" metric (peers.md §3 recommendation; replaces the paper's SMPL domains),
+// and the overlap check of the training-pair builder (lf/data).
 #pragma once
 
 #include <torch/torch.h>
@@ -14,9 +15,9 @@
 #include "lf/core/config.h"
 #include "lf/motion/skeleton.h"
 
-namespace lf::guidance {
+namespace lf::motion {
 
-/// Index in lf::motion::bones() of the Neck(12)→Head(15) bone, whose radius is head_radius.
+/// Index in bones() of the Neck(12)→Head(15) bone, whose radius is head_radius.
 constexpr int64_t kHeadBone = 12;
 
 /// Per-bone capsule radii in metres (SMPL-like body proportions, rough adult averages).
@@ -102,4 +103,4 @@ PenetrationSummary summarize(const Penetration& p);
 /// Validates a (..., 22, 3) joint tensor (names `what` in the error).
 void check_joints(const torch::Tensor& joints, const char* what);
 
-}  // namespace lf::guidance
+}  // namespace lf::motion
