@@ -2,6 +2,8 @@
 // the MOTION section line by line (one frame per line), so every error can name its line.
 #include "lf/io/bvh.h"
 
+#include "lf/io/gzip.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -336,12 +338,7 @@ std::string Bvh::joint_names() const {
 Bvh parse_bvh(const std::string& text, const std::string& name) { return BvhParser(text, name).parse(); }
 
 Bvh read_bvh(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  LF_CHECK(in.good(), "{}: cannot open BVH file", path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  LF_CHECK(!in.bad(), "{}: error reading BVH file", path);
-  return parse_bvh(ss.str(), path);
+  return parse_bvh(read_file_maybe_gzip(path), path);  // plain or gzip (.bvh.gz) text
 }
 
 }  // namespace lf::io

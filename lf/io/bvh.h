@@ -48,7 +48,8 @@ struct Bvh {
   std::string joint_names() const;
 };
 
-/// Reads and validates a BVH file. Throws lf::Error "<path>:<line>: ..." on malformed input.
+/// Reads and validates a BVH file, plain or gzip-compressed (e.g. .bvh.gz, recognised by its
+/// magic bytes). Throws lf::Error "<path>:<line>: ..." on malformed input.
 Bvh read_bvh(const std::string& path);
 
 /// Parses BVH text held in memory; `name` stands for the file in error messages.

@@ -2,38 +2,24 @@
 #include "lf/text/tokenizer.h"
 
 #include "lf/core/error.h"
+#include "lf/io/atomic_file.h"
+#include "lf/io/gzip.h"
 #include "lf/text/unicode.h"
 
-#include <zlib.h>
-
+#include <fstream>
 #include <limits>
 
 namespace lf::text {
 namespace {
 
-constexpr int kGzChunk = 1 << 16;
 const char* const kEndOfWord = "</w>";
 
 std::string read_gzip(const std::string& path) {
-  gzFile f = gzopen(path.c_str(), "rb");
-  LF_CHECK(f != nullptr, "CLIP BPE vocabulary '{}': cannot open file (expected "
+  LF_CHECK(std::ifstream(path).good(), "CLIP BPE vocabulary '{}': cannot open file (expected "
            "bpe_simple_vocab_16e6.txt.gz)", path);
-  std::string data;
-  std::vector<char> buf(kGzChunk);
-  while (true) {
-    const int n = gzread(f, buf.data(), kGzChunk);
-    if (n < 0) {
-      int err = 0;
-      const std::string msg = gzerror(f, &err);
-      gzclose(f);
-      LF_CHECK(false, "CLIP BPE vocabulary '{}': corrupt gzip data ({})", path, msg);
-    }
-    if (n == 0) break;
-    data.append(buf.data(), static_cast<size_t>(n));
-  }
-  const int rc = gzclose(f);
-  LF_CHECK(rc == Z_OK, "CLIP BPE vocabulary '{}': corrupt or truncated gzip data (zlib code {})", path, rc);
-  return data;
+  const auto bytes = io::read_file(path);
+  LF_CHECK(io::is_gzip(bytes), "CLIP BPE vocabulary '{}': not gzip data (expected bpe_simple_vocab_16e6.txt.gz)", path);
+  return io::gunzip(bytes, "CLIP BPE vocabulary '" + path + "'");
 }
 
 // CLIP's bytes_to_unicode(): printable bytes map to themselves, the rest to U+0100 onwards.
