@@ -25,6 +25,7 @@ const Command kCommands[] = {
     {"ablate", lf::cli::cmd_ablate, "a grid of config variations, each cell a batch of generations; tables + plots"},
     {"render", lf::cli::cmd_render, "MP4 video + PNG contact sheet of a generation folder or a joints .npy"},
     {"export", lf::cli::cmd_export, "a generation folder or joints .npy -> BVH / JSON / InterGen NPY"},
+    {"dataset", lf::cli::cmd_dataset, "build a two-person training set (InterHuman layout) from the real mocap"},
     {"train", lf::cli::cmd_train, "train / fine-tune InterGen with its losses (checkpoints, CSV log, loss curve)"},
     {"info", lf::cli::cmd_info, "summary of a model config and/or a converted checkpoint"},
 };

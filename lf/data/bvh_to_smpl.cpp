@@ -6,6 +6,7 @@
 
 #include "lf/core/error.h"
 #include "lf/data/bvh_fk.h"
+#include "lf/data/joint_map.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::data {
@@ -14,7 +15,7 @@ constexpr double kFrameTimeRelTol = 1e-4;  ///< characters on one clock: frame t
 }  // namespace
 
 void BvhSmplConfig::visit_fields(lf::FieldVisitor& v) {
-  v.field("joints", joints, {"BVH joint per SMPL-22 joint, in SMPL order; \"A+B\" = midpoint of A and B"});
+  v.field("joints", joints, {"BVH joint per SMPL-22 joint, in SMPL order; \"A+B\" = midpoint, \"A*0.3+B*0.7\" = weighted sum"});
   v.field("unit_scale", unit_scale, {"metres per BVH unit", lf::Range{1e-9, {}}});
   v.field("fps", fps, {"output frame rate", lf::Range{1e-3, {}}});
   v.field("skip_first_frame", skip_first_frame, {"drop frame 0 (a T-pose) before resampling"});
@@ -25,30 +26,15 @@ void BvhSmplConfig::visit_fields(lf::FieldVisitor& v) {
 void BvhSmplConfig::validate() const {
   LF_CHECK(static_cast<int64_t>(joints.size()) == motion::kNumJoints,
            "joints: got {} entries, expected {} (SMPL-22 order)", joints.size(), motion::kNumJoints);
-  for (size_t i = 0; i < joints.size(); ++i) {
-    const auto& e = joints[i];
-    const auto plus = e.find('+');
-    LF_CHECK(!e.empty() && plus != 0 && plus != e.size() - 1 &&
-                 (plus == std::string::npos || e.find('+', plus + 1) == std::string::npos),
-             "joints[{}] ({}): got '{}', expected a BVH joint name or \"A+B\"", i, motion::kJointNames[i], e);
-  }
+  for (size_t i = 0; i < joints.size(); ++i)
+    parse_joint_expr(joints[i], fmt::format("joints[{}] ({})", i, motion::kJointNames[i]));
 }
 
-std::vector<ResolvedJoint> resolve_joint_map(const io::Bvh& bvh, const BvhSmplConfig& cfg) {
+torch::Tensor resolve_joint_map(const io::Bvh& bvh, const BvhSmplConfig& cfg) {
   cfg.validate();
-  std::vector<ResolvedJoint> out;
-  for (size_t i = 0; i < cfg.joints.size(); ++i) {
-    const auto& e = cfg.joints[i];
-    const auto plus = e.find('+');
-    const std::string a = e.substr(0, plus);
-    const std::string b = plus == std::string::npos ? a : e.substr(plus + 1);
-    const int ia = bvh.find_joint(a), ib = bvh.find_joint(b);
-    const std::string& missing = ia < 0 ? a : b;
-    LF_CHECK(ia >= 0 && ib >= 0, "{}: joint map entry {} ({}) '{}': no BVH joint named '{}'; the file has: {}",
-             bvh.path, i, motion::kJointNames[i], e, missing, bvh.joint_names());
-    out.emplace_back(ia, ib);
-  }
-  return out;
+  std::vector<std::string> names;
+  for (const auto& j : bvh.joints) names.push_back(j.name);
+  return joint_map_matrix(cfg.joints, names, bvh.path);  // (22, J)
 }
 
 torch::Tensor resample_frames(const torch::Tensor& x, double src_fps, double dst_fps, double tolerance) {
@@ -76,15 +62,9 @@ torch::Tensor resample_frames(const torch::Tensor& x, double src_fps, double dst
 }
 
 torch::Tensor bvh_to_smpl22(const io::Bvh& bvh, const BvhSmplConfig& cfg) {
-  const auto map = resolve_joint_map(bvh, cfg);
-  auto world = bvh_forward_kinematics(bvh);  // (F, J, 3) BVH units
-  std::vector<int64_t> ia, ib;
-  for (const auto& [a, b] : map) {
-    ia.push_back(a);
-    ib.push_back(b);
-  }
-  const auto ta = torch::tensor(ia, torch::kLong), tb = torch::tensor(ib, torch::kLong);
-  auto joints = (world.index_select(1, ta) + world.index_select(1, tb)) * (0.5 * cfg.unit_scale);  // (F, 22, 3)
+  const auto map = resolve_joint_map(bvh, cfg);                        // (22, J)
+  auto world = bvh_forward_kinematics(bvh);                               // (F, J, 3) BVH units
+  auto joints = apply_joint_map(map, world) * cfg.unit_scale;             // (F, 22, 3) metres
   if (cfg.skip_first_frame) {
     LF_CHECK(bvh.frames >= 2, "{}: skip_first_frame needs at least 2 frames, got {}", bvh.path, bvh.frames);
     joints = joints.slice(0, 1);

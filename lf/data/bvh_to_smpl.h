@@ -2,7 +2,7 @@
 //
 // A joint map config (configs/data/*.yaml) lists, in SMPL-22 order, which BVH joint stands for
 // each SMPL joint; an entry "A+B" is the midpoint of BVH joints A and B (CMU has no spine2 or
-// collar joints of its own). Then: unit scale (metres per BVH unit), an optional leading T-pose
+// collar joints of its own), "A*0.3+B*0.7" a weighted sum (lf/data/joint_map.h). Then: unit scale (metres per BVH unit), an optional leading T-pose
 // frame dropped, and resampling to `fps` (exact decimation when the source rate is an integer
 // multiple, else linear interpolation of the positions). Several characters recorded in one world
 // frame and on one clock (one BVH each) map to one (P, T, 22, 3) tensor.
@@ -30,12 +30,9 @@ struct BvhSmplConfig : lf::Config {
   void validate() const override;
 };
 
-/// A joint map entry resolved against one BVH: indices (a, b) into Bvh::joints; a == b for a
-/// plain joint, else the midpoint of a and b.
-using ResolvedJoint = std::pair<int, int>;
-
-/// Resolves cfg.joints against `bvh`; lf::Error names the entry and lists the BVH's joints.
-std::vector<ResolvedJoint> resolve_joint_map(const io::Bvh& bvh, const BvhSmplConfig& cfg);
+/// Resolves cfg.joints against `bvh` (lf/data/joint_map.h): (22, J) float64 weights over
+/// Bvh::joints. lf::Error names the entry and lists the BVH's joints.
+torch::Tensor resolve_joint_map(const io::Bvh& bvh, const BvhSmplConfig& cfg);
 
 /// Resamples (T_src, ...) frames at src_fps to dst_fps: times k/dst_fps within the clip.
 /// Exact decimation (every k-th frame, from frame 0) when src_fps/dst_fps is within `tolerance`

@@ -125,7 +125,7 @@ TEST(BvhToSmpl, ConfigAndJointMapErrorsNameTheProblem) {
     lf::data::resolve_joint_map(aist, cfg);  // CMU names on the SMPL BVH
     FAIL();
   } catch (const lf::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("joint map entry 10 (L_Foot) 'LeftToeBase': no BVH joint named 'LeftToeBase'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint map entry 10 (L_Foot) 'LeftToeBase': no joint named 'LeftToeBase'"), std::string::npos) << e.what();
   }
 }
 

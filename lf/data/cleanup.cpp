@@ -1,0 +1,136 @@
+// lf/data/cleanup.cpp — smoothing, bone lengths, floor levelling (see cleanup.h).
+#include "lf/data/cleanup.h"
+
+#include <cmath>
+#include <vector>
+
+#include "lf/core/error.h"
+#include "lf/core/shapes.h"
+#include "lf/motion/skeleton.h"
+
+namespace lf::data {
+namespace {
+
+constexpr double kGaussianRadiusSigmas = 3.0;  ///< kernel half-width in sigmas
+constexpr double kFloorOutlierStds = 2.0;      ///< points this many stds above the plane are dropped
+constexpr double kTiny = 1e-12;
+
+void check_joints22(const torch::Tensor& j, const char* what) {
+  LF_CHECK(j.defined() && j.dim() >= 2 && j.size(-2) == motion::kNumJoints && j.size(-1) == 3,
+           "{}: got joints of shape {}, expected (..., 22, 3)", what, shape_of(j));
+}
+
+}  // namespace
+
+torch::Tensor gaussian_smooth(const torch::Tensor& x, double sigma_frames) {
+  LF_CHECK(sigma_frames >= 0, "gaussian_smooth: got sigma {}, expected >= 0 frames", sigma_frames);
+  if (sigma_frames == 0 || x.size(0) < 2) return x.clone();
+  const auto radius = static_cast<int64_t>(std::ceil(kGaussianRadiusSigmas * sigma_frames));
+  auto k = torch::arange(-radius, radius + 1, torch::kFloat64);
+  k = torch::exp(-0.5 * (k / sigma_frames).pow(2));
+  k = (k / k.sum()).to(x.scalar_type());                                       // (2r+1)
+  const int64_t T = x.size(0);
+  auto flat = x.reshape({T, -1}).t().unsqueeze(1);                             // (C, 1, T)
+  auto padded = torch::cat({flat.narrow(2, 0, 1).expand({-1, -1, radius}), flat,
+                            flat.narrow(2, T - 1, 1).expand({-1, -1, radius})}, 2);  // (C, 1, T+2r)
+  auto out = torch::conv1d(padded, k.view({1, 1, -1}));                        // (C, 1, T)
+  return out.squeeze(1).t().reshape(x.sizes());
+}
+
+torch::Tensor tree_bone_lengths(const torch::Tensor& joints) {
+  check_joints22(joints, "tree_bone_lengths");
+  std::vector<int64_t> child, parent;
+  for (int j = 1; j < motion::kNumJoints; ++j) {
+    child.push_back(j);
+    parent.push_back(motion::kParents[static_cast<size_t>(j)]);
+  }
+  auto c = joints.index_select(-2, torch::tensor(child, torch::kLong));
+  auto p = joints.index_select(-2, torch::tensor(parent, torch::kLong));
+  return (c - p).pow(2).sum(-1).sqrt();                                         // (..., 21)
+}
+
+torch::Tensor median_bone_lengths(const torch::Tensor& joints) {
+  check_joints22(joints, "median_bone_lengths");
+  LF_CHECK(joints.dim() == 3 && joints.size(0) >= 1, "median_bone_lengths: expected (T, 22, 3), got {}",
+           shape_of(joints));
+  auto med = std::get<0>(tree_bone_lengths(joints.to(torch::kFloat64)).median(0));  // (21)
+  auto sym = med.clone();
+  for (int j = 1; j < motion::kNumJoints; ++j) {
+    const int m = motion::mirror_joint(j);
+    sym[j - 1] = 0.5 * (med[j - 1] + med[m - 1]);
+  }
+  return sym;
+}
+
+torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor& lengths) {
+  check_joints22(joints, "fix_bone_lengths");
+  LF_CHECK(joints.dim() == 3, "fix_bone_lengths: expected (T, 22, 3), got {}", shape_of(joints));
+  LF_CHECK(lengths.dim() == 1 && lengths.size(0) == motion::kNumJoints - 1,
+           "fix_bone_lengths: got lengths of shape {}, expected (21)", shape_of(lengths));
+  auto src = joints.to(torch::kFloat64);
+  auto len = lengths.to(torch::kFloat64);
+  std::vector<torch::Tensor> out(static_cast<size_t>(motion::kNumJoints));
+  out[0] = src.select(1, 0);                                                     // (T, 3)
+  for (int j = 1; j < motion::kNumJoints; ++j) {                                // parents precede children
+    const int p = motion::kParents[static_cast<size_t>(j)];
+    auto d = src.select(1, j) - src.select(1, p);                                // (T, 3)
+    auto n = d.norm(2, -1, true);                                                // (T, 1)
+    auto unit = torch::where(n > kTiny, d / n.clamp_min(kTiny), torch::zeros_like(d));
+    out[static_cast<size_t>(j)] = out[static_cast<size_t>(p)] + unit * len[j - 1];
+  }
+  return torch::stack(out, 1).to(joints.scalar_type());                          // (T, 22, 3)
+}
+
+FloorPlane fit_floor_plane(const torch::Tensor& points, int passes) {
+  LF_CHECK(points.dim() == 2 && points.size(1) == 3 && points.size(0) >= 3,
+           "fit_floor_plane: got points of shape {}, expected (N >= 3, 3)", shape_of(points));
+  auto pts = points.to(torch::kFloat64);
+  auto keep = torch::ones({pts.size(0)}, torch::kBool);
+  FloorPlane plane;
+  for (int pass = 0; pass <= passes; ++pass) {
+    auto p = pts.index({keep});
+    LF_CHECK(p.size(0) >= 3, "fit_floor_plane: fewer than 3 floor points left after outlier removal");
+    auto A = torch::stack({p.select(1, 0), p.select(1, 2), torch::ones({p.size(0)}, torch::kFloat64)}, 1);  // (N, 3)
+    auto y = p.select(1, 1).unsqueeze(1);                                                                   // (N, 1)
+    auto sol = torch::linalg_solve(A.t().mm(A), A.t().mm(y)).squeeze(1);                                    // (3)
+    plane.a = sol[0].item<double>();
+    plane.b = sol[1].item<double>();
+    plane.c = sol[2].item<double>();
+    auto res = y.squeeze(1) - A.mv(sol);
+    plane.residual_std_m = res.std(/*unbiased=*/false).item<double>();
+    plane.points = p.size(0);
+    auto all_res = pts.select(1, 1) - (plane.a * pts.select(1, 0) + plane.b * pts.select(1, 2) + plane.c);
+    keep = all_res <= kFloorOutlierStds * plane.residual_std_m;
+  }
+  return plane;
+}
+
+torch::Tensor level_floor(const torch::Tensor& points, const FloorPlane& plane) {
+  LF_CHECK(points.size(-1) == 3, "level_floor: got points of shape {}, expected (..., 3)", shape_of(points));
+  // Normal of y - a x - b z - c = 0 is (-a, 1, -b); rotate it onto +y (Rodrigues).
+  double n[3] = {-plane.a, 1.0, -plane.b};
+  const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (double& v : n) v /= nn;
+  const double axis[3] = {-n[2], 0.0, n[0]};  // n × y
+  const double s = std::sqrt(axis[0] * axis[0] + axis[2] * axis[2]), c = n[1];
+  auto R = torch::eye(3, torch::kFloat64);
+  if (s > kTiny) {
+    const double k[3] = {axis[0] / s, axis[1] / s, axis[2] / s};
+    auto K = torch::tensor({0.0, -k[2], k[1], k[2], 0.0, -k[0], -k[1], k[0], 0.0}, torch::kFloat64).view({3, 3});
+    R = R + s * K + (1 - c) * K.mm(K);
+  }
+  auto out = torch::matmul(points.to(torch::kFloat64), R.t());                   // (..., 3)
+  // The plane's point (0, c, 0) lands at height c·n_y after the rotation: shift it to 0.
+  out.select(-1, 1).sub_(plane.c * n[1]);
+  return out.to(points.scalar_type());
+}
+
+torch::Tensor facing_xz(const torch::Tensor& joints) {
+  check_joints22(joints, "facing_xz");
+  auto across = joints.select(-2, motion::kRightHip) - joints.select(-2, motion::kLeftHip);  // (..., 3)
+  // up × across = (across.z, 0, -across.x)
+  auto f = torch::stack({across.select(-1, 2), torch::zeros_like(across.select(-1, 0)), -across.select(-1, 0)}, -1);
+  return f / f.norm(2, -1, true).clamp_min(kTiny);
+}
+
+}  // namespace lf::data
