@@ -7,6 +7,7 @@
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
 #include "lf/core/progress.h"
+#include "lf/data/interhuman.h"
 #include "lf/experiment/pipeline.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/preprocess.h"
@@ -70,7 +71,13 @@ int cmd_train(int argc, char** argv) {
   std::shared_ptr<text::WordTokenizer> words;
   if (cfg.tokenizer == "words") {
     // The vocabulary of every caption and of its left/right-mirrored form (the mirror augmentation).
+    // (source bvh: data.captions; source interhuman: the training split's annots, mirrored
+    // entries included).
     std::vector<std::string> caps;
+    if (cfg.source == "interhuman") {
+      const data::InterHumanDataset ds(cfg.interhuman.dataset);
+      for (const auto& e : ds.entries()) caps.insert(caps.end(), e.texts.begin(), e.texts.end());
+    }
     for (const auto& c : cfg.data.captions) {
       caps.push_back(c);
       caps.push_back(motion::swap_left_right_text(c));
@@ -100,6 +107,10 @@ int cmd_train(int argc, char** argv) {
     return true;
   });
   bar.finish(fmt::format("loss {:.4g}", result.losses.empty() ? 0.0 : result.losses.back()));
+  if (result.stopped_by_time_limit)
+    std::fprintf(stderr, "lf train: warning: time_limit_s = %g reached at step %lld of %lld; the learning rate had not "
+                 "finished its schedule\n", cfg.time_limit_s, static_cast<long long>(result.last_step),
+                 static_cast<long long>(cfg.steps));
   std::string png = cfg.out_dir + "/loss_curve.png";
   if (render::render_available() && !result.losses.empty()) draw_loss_curve(png, result);
   if (!a.quiet)

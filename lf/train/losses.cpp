@@ -110,7 +110,13 @@ torch::Tensor relative_orientation_loss(const torch::Tensor& pred_joints, const 
   check_pair_joints(pred_joints, "RO prediction joints (B, T, 2, 22, 3)");
   check_pair_joints(tgt_joints, "RO target joints (B, T, 2, 22, 3)");
   check_masks(pred_joints, mask, tmask);
-  auto l = (relative_rotation_wy(pred_joints) - relative_rotation_wy(tgt_joints)).pow(2).mean(-1);  // (B, T)
+  // Padding frames hold all-zero targets whose facing is 0/0 (NaN): replace it there, before the
+  // difference, so that neither the sum nor the gradient sees it (masked frames contribute 0
+  // either way; valid frames are unchanged bit for bit).
+  auto valid = mask.unsqueeze(-1) > 0;                                          // (B, T, 1)
+  auto rel_t = relative_rotation_wy(tgt_joints);                                // (B, T, 2)
+  rel_t = torch::where(valid, rel_t, torch::zeros_like(rel_t));
+  auto l = (relative_rotation_wy(pred_joints) - rel_t).pow(2).mean(-1);         // (B, T)
   auto m = mask.to(l.options());
   auto whole_batch = (l * m).sum() / (m.sum() + kMaskEps);  // upstream quirk: sums over b too
   auto tm = tmask.to(l.options());

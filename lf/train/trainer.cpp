@@ -4,6 +4,8 @@
 #include <torch/version.h>
 
 #include <chrono>
+#include <deque>
+#include <future>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -57,10 +59,15 @@ void TrainConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("t_bar", t_bar, {"geometric losses only for t <= t_bar (InterGen T_BAR)", lf::Range{0, {}}});
   v.field("cond_drop_prob", cond_drop_prob, {"text dropout for classifier-free guidance", lf::Range{0, 1}});
   v.field("batch_size", batch_size, {"samples per step", lf::Range{1, 1 << 16}});
+  v.field("data_workers", data_workers, {"threads preparing the next steps' batches ahead of the step (0 = none); "
+                                         "the batches are the same either way", lf::Range{0, 64}});
   v.field("steps", steps, {"total optimisation steps", lf::Range{1, {}}});
+  v.field("time_limit_s", time_limit_s, {"stop after this many seconds of training, still writing the final checkpoint "
+                                         "(the learning-rate schedule stays that of `steps`; 0 = no limit)", lf::Range{0, {}}});
   v.field("seed", seed, {"seed of every random draw", lf::Range{0, {}}});
   v.field("device", device, {"cpu, cuda or cuda:N"});
   v.field("amp", amp, {"CUDA bf16 autocast of the network (libtorch >= 2)"});
+  v.field("tf32", tf32, {"CUDA: let float32 matrix products use TF32 tensor cores (10-bit mantissa inputs)"});
   v.field("out_dir", out_dir, {"checkpoints, statistics and train_log.csv go here"});
   v.field("checkpoint_every", checkpoint_every, {"checkpoint every N steps (0 = only the final one)", lf::Range{0, {}}});
   v.field("val_every", val_every, {"validation loss every N steps (0 = off)", lf::Range{0, {}}});
@@ -80,8 +87,6 @@ void TrainConfig::visit_fields(lf::FieldVisitor& v) {
 void TrainConfig::validate() const {
   LF_CHECK(source != "bvh" || !data.clips.empty(), "data.clips: source 'bvh' needs at least one clip");
   if (source == "interhuman") interhuman.dataset.validate();
-  LF_CHECK(tokenizer != "words" || source == "bvh", "tokenizer: 'words' builds its vocabulary from data.captions, "
-           "so it needs source 'bvh' (got '{}')", source);
   LF_CHECK(init_checkpoint.empty() || resume.empty(), "init_checkpoint and resume are exclusive (got both)");
   LF_CHECK(device == "cpu" || device.rfind("cuda", 0) == 0, "device: got '{}', expected cpu, cuda or cuda:N", device);
   LF_CHECK(!amp || amp_supported(), "amp: this libtorch ({}) has no C++ autocast; set amp: false", TORCH_VERSION);
@@ -129,6 +134,41 @@ struct Trainer::State {
   data::InterHumanBatch val_batch;
   std::vector<std::pair<std::string, io::Json>> extra_meta;  // set_checkpoint_meta
   torch::Tensor val_t, val_noise;
+
+  /// One step's random draws, in order: the batch, its timesteps and noise; `gen` continues with
+  /// the text dropout. A pure function of (seed, draw step), so workers may prepare it ahead.
+  struct Prepared {
+    data::InterHumanBatch batch;
+    torch::Tensor t, noise;
+    torch::Generator gen;
+  };
+  std::deque<std::pair<int64_t, std::future<Prepared>>> ahead;  // (draw step, its batch) in step order
+
+  uint64_t step_seed(int64_t draw_step) const {
+    return static_cast<uint64_t>(cfg.seed) * kSeedStride + static_cast<uint64_t>(draw_step);
+  }
+  int64_t draw_step_of(int64_t step_index) const { return cfg.overfit_batch ? 0 : step_index; }
+  Prepared prepare(int64_t draw_step) {
+    auto gen = make_generator(step_seed(draw_step));
+    auto batch = draw_batch(cfg.batch_size, gen, false);
+    auto t = sample_timesteps(batch.motions.size(0), schedule.size(), gen);
+    auto noise = lf::randn(batch.motions.sizes(), gen);
+    return {std::move(batch), t, noise, gen};
+  }
+  /// The prepared draws of step `step_index`, keeping data_workers steps in flight.
+  Prepared next(int64_t step_index) {
+    if (cfg.data_workers == 0) return prepare(draw_step_of(step_index));
+    if (!ahead.empty() && ahead.front().first != step_index) ahead.clear();  // e.g. after a resume
+    for (int64_t k = static_cast<int64_t>(ahead.size()); k < cfg.data_workers; ++k) {
+      const int64_t s = ahead.empty() ? step_index : ahead.back().first + 1;
+      if (s >= cfg.steps) break;
+      ahead.emplace_back(s, std::async(std::launch::async, [this, s] { return prepare(draw_step_of(s)); }));
+    }
+    if (ahead.empty()) return prepare(draw_step_of(step_index));
+    auto p = ahead.front().second.get();
+    ahead.pop_front();
+    return p;
+  }
 
   data::InterHumanBatch draw_batch(int64_t n, torch::Generator& gen, bool val) {
     if (clips) return clips->sample_batch(n, gen);
@@ -186,6 +226,7 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize) : s_(std::make_unique<Sta
   s.cfg = std::move(cfg);
   s.tokenize = std::move(tokenize);
   s.device = torch::Device(s.cfg.device);
+  if (s.cfg.tf32 && s.device.is_cuda()) at::globalContext().setFloat32MatmulPrecision("high");
   if (s.cfg.source == "bvh") {
     s.clips = std::make_unique<ClipDataset>(s.cfg.data);
   } else {
@@ -284,15 +325,13 @@ const TrainConfig& Trainer::config() const { return s_->cfg; }
 TrainStats Trainer::train_step() {
   auto& s = *s_;
   const double t0 = now_s();
-  const int64_t draw_step = s.cfg.overfit_batch ? 0 : s.step;
-  const uint64_t seed = static_cast<uint64_t>(s.cfg.seed) * kSeedStride + static_cast<uint64_t>(draw_step);
-  auto gen = make_generator(seed);
-  torch::manual_seed(seed);  // dropout of this step (reproducible on resume)
-  auto batch = s.draw_batch(s.cfg.batch_size, gen, false);
+  auto prep = s.next(s.step);
+  torch::manual_seed(s.step_seed(s.draw_step_of(s.step)));  // dropout of this step (reproducible on resume)
+  auto& batch = prep.batch;
+  const auto& t = prep.t;
+  const auto& noise = prep.noise;
   const int64_t B = batch.motions.size(0);
-  auto t = sample_timesteps(B, s.schedule.size(), gen);
-  auto noise = lf::randn(batch.motions.sizes(), gen);
-  auto cond = mask_cond(s.encode(batch.texts), s.cfg.cond_drop_prob, gen).cond;  // (B, W)
+  auto cond = mask_cond(s.encode(batch.texts), s.cfg.cond_drop_prob, prep.gen).cond;  // (B, W)
 
   const double lr = learning_rate(s.cfg.optim, s.step, s.cfg.steps);
   for (auto& g : s.opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
@@ -408,6 +447,10 @@ TrainResult Trainer::run(const StepCallback& cb) {
       csv.flush();
     }
     if (cb && !cb(st)) break;
+    if (s.cfg.time_limit_s > 0 && st.elapsed_s >= s.cfg.time_limit_s) {
+      res.stopped_by_time_limit = true;
+      break;
+    }
   }
   res.final_checkpoint = save_checkpoint("final");
   res.last_step = s.step;

@@ -74,10 +74,13 @@ struct TrainConfig : lf::Config {
   int64_t t_bar = kDefaultTBar;          ///< geometric losses only for t <= t_bar
   double cond_drop_prob = kCondDropProb; ///< text dropout for classifier-free guidance
   int64_t batch_size = 32;
+  int64_t data_workers = 0;              ///< threads preparing the next steps' batches (0 = in the step)
   int64_t steps = 1000;                  ///< total optimisation steps (a resumed run continues to this)
+  double time_limit_s = 0;               ///< stop after this many seconds of training (final checkpoint written); 0 = none
   int64_t seed = 0;
   std::string device = "cpu";            ///< cpu | cuda | cuda:N
   bool amp = false;                      ///< CUDA bf16 autocast of the network (libtorch >= 2 only)
+  bool tf32 = false;                     ///< CUDA: float32 matmuls may use TF32 (float32_matmul_precision "high")
   std::string out_dir = "out/train";
   int64_t checkpoint_every = 0;          ///< 0 = only the final checkpoint
   int64_t val_every = 0;                 ///< 0 = no validation
@@ -122,6 +125,7 @@ struct TrainResult {
   double seconds = 0;
   std::vector<double> losses;   ///< total loss per step of this run
   std::vector<std::pair<int64_t, double>> val_losses;
+  bool stopped_by_time_limit = false;  ///< time_limit_s ended the run before `steps`
 };
 
 /// lr of step s (0-based) of `steps`: lr * cosine factor * warm-up factor.
