@@ -12,5 +12,6 @@ int cmd_ablate(int argc, char** argv);
 int cmd_eval(int argc, char** argv);
 int cmd_train(int argc, char** argv);
 int cmd_dataset(int argc, char** argv);
+int cmd_heldout(int argc, char** argv);
 
 }  // namespace lf::cli

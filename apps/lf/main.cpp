@@ -26,6 +26,7 @@ const Command kCommands[] = {
     {"render", lf::cli::cmd_render, "MP4 video + PNG contact sheet of a generation folder or a joints .npy"},
     {"export", lf::cli::cmd_export, "a generation folder or joints .npy -> BVH / JSON / InterGen NPY"},
     {"dataset", lf::cli::cmd_dataset, "build a two-person training set (InterHuman layout) from the real mocap"},
+    {"heldout", lf::cli::cmd_heldout, "text-only samples vs held-out clips: skating, bones, floor, overlap"},
     {"train", lf::cli::cmd_train, "train / fine-tune InterGen with its losses (checkpoints, CSV log, loss curve)"},
     {"info", lf::cli::cmd_info, "summary of a model config and/or a converted checkpoint"},
 };

@@ -11,7 +11,6 @@
 namespace lf::data {
 namespace {
 
-constexpr double kGaussianRadiusSigmas = 3.0;  ///< kernel half-width in sigmas
 constexpr double kFloorOutlierStds = 2.0;      ///< points this many stds above the plane are dropped
 constexpr double kTiny = 1e-12;
 
@@ -21,21 +20,6 @@ void check_joints22(const torch::Tensor& j, const char* what) {
 }
 
 }  // namespace
-
-torch::Tensor gaussian_smooth(const torch::Tensor& x, double sigma_frames) {
-  LF_CHECK(sigma_frames >= 0, "gaussian_smooth: got sigma {}, expected >= 0 frames", sigma_frames);
-  if (sigma_frames == 0 || x.size(0) < 2) return x.clone();
-  const auto radius = static_cast<int64_t>(std::ceil(kGaussianRadiusSigmas * sigma_frames));
-  auto k = torch::arange(-radius, radius + 1, torch::kFloat64);
-  k = torch::exp(-0.5 * (k / sigma_frames).pow(2));
-  k = (k / k.sum()).to(x.scalar_type());                                       // (2r+1)
-  const int64_t T = x.size(0);
-  auto flat = x.reshape({T, -1}).t().unsqueeze(1);                             // (C, 1, T)
-  auto padded = torch::cat({flat.narrow(2, 0, 1).expand({-1, -1, radius}), flat,
-                            flat.narrow(2, T - 1, 1).expand({-1, -1, radius})}, 2);  // (C, 1, T+2r)
-  auto out = torch::conv1d(padded, k.view({1, 1, -1}));                        // (C, 1, T)
-  return out.squeeze(1).t().reshape(x.sizes());
-}
 
 torch::Tensor tree_bone_lengths(const torch::Tensor& joints) {
   check_joints22(joints, "tree_bone_lengths");

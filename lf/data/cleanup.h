@@ -1,5 +1,5 @@
-// lf/data/cleanup.h — making mapped mocap usable as SMPL-22 training motion: temporal Gaussian
-// smoothing (Kinect jitter), re-imposing constant bone lengths along the SMPL tree (a Kinect
+// lf/data/cleanup.h — making mapped mocap usable as SMPL-22 training motion (with the temporal
+// Gaussian of lf/motion/temporal.h for Kinect jitter): re-imposing constant bone lengths along the SMPL tree (a Kinect
 // skeleton's bones stretch by centimetres from frame to frame), fitting and levelling a tilted
 // floor (a Kinect camera looks down at the room), the horizontal facing direction of a skeleton,
 // and per-bone length statistics used to measure how far a joint map is from SMPL's proportions.
@@ -10,10 +10,6 @@
 #include <array>
 
 namespace lf::data {
-
-/// Centred Gaussian filter along dim 0 (frames) with edge replication; sigma in frames
-/// (0 = no change). x (T, ...) float -> same shape.
-torch::Tensor gaussian_smooth(const torch::Tensor& x, double sigma_frames);
 
 /// Bone lengths along lf::motion::kParents: joints (..., 22, 3) -> (..., 21), entry j-1 = |p_j − p_parent(j)|.
 torch::Tensor tree_bone_lengths(const torch::Tensor& joints);

@@ -17,6 +17,7 @@
 #include "lf/io/gzip.h"
 #include "lf/io/tar.h"
 #include "lf/motion/skeleton.h"
+#include "lf/motion/temporal.h"
 
 namespace lf::data {
 
@@ -183,7 +184,7 @@ torch::Tensor sbu_to_smpl22(const SbuClip& clip, const SbuMapConfig& cfg, const 
     auto x = resample_frames(j[p], cfg.source_fps, cfg.fps);                       // (T', 22, 3)
     const auto before = x.clone();
     st.bone_std_before_m += tree_bone_lengths(x).std(0, /*unbiased=*/false).mean().item<double>() / 2;
-    x = gaussian_smooth(x, cfg.smooth_sigma);
+    x = motion::gaussian_filter(x, cfg.smooth_sigma, 0);
     if (cfg.fix_bone_lengths) x = fix_bone_lengths(x, median_bone_lengths(x));
     st.bone_std_after_m += tree_bone_lengths(x).std(0, /*unbiased=*/false).mean().item<double>() / 2;
     st.max_move_m = std::max(st.max_move_m, (x - before).norm(2, -1).max().item<double>());

@@ -13,6 +13,7 @@
 #include "lf/io/bvh.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/skeleton.h"
+#include "lf/motion/temporal.h"
 #include "tests/support/testing.h"
 
 namespace {
@@ -90,11 +91,11 @@ TEST(Cleanup, FixedBoneLengthsKeepDirectionsAndSmoothingKeepsRamps) {
     EXPECT_GT(cosv.min().item<double>(), 1 - 1e-12);
   }
   auto ramp = torch::arange(40, torch::kFloat64).view({40, 1}).repeat({1, 3}) * 0.1;  // (T, 3)
-  auto sm = ld::gaussian_smooth(ramp, 1.5);
+  auto sm = lf::motion::gaussian_filter(ramp, 1.5, 0);
   EXPECT_LT((sm - ramp).slice(0, 6, 34).abs().max().item<double>(), 1e-12);  // linear inside, exact
   auto flat = torch::full({10, 2}, 3.0, torch::kFloat64);
-  EXPECT_LT((ld::gaussian_smooth(flat, 2.0) - 3.0).abs().max().item<double>(), 1e-12);
-  EXPECT_TRUE(torch::equal(ld::gaussian_smooth(ramp, 0), ramp));
+  EXPECT_LT((lf::motion::gaussian_filter(flat, 2.0, 0) - 3.0).abs().max().item<double>(), 1e-12);
+  EXPECT_TRUE(torch::equal(lf::motion::gaussian_filter(ramp, 0, 0), ramp));
 }
 
 TEST(Cleanup, FloorFitIgnoresLiftedFeetAndLevellingFlattensIt) {

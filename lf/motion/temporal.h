@@ -1,0 +1,27 @@
+// lf/motion/temporal.h — filters along the frame axis shared by the data cleaning (Kinect jitter,
+// lf/data/cleanup.h) and the guidance terms (smooth per-frame offsets, lf/guidance): a centred
+// Gaussian with edge replication, and its normalised form for offsets known on some frames only.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+
+namespace lf::motion {
+
+/// Kernel half-width in sigmas.
+constexpr double kGaussianRadiusSigmas = 3.0;
+
+/// Centred Gaussian filter along `dim` (frames) with edge replication; sigma in frames (0 = a
+/// copy). Any shape and floating dtype; the kernel is normalised to sum 1, so constants and (away
+/// from the ends) linear ramps pass unchanged.
+torch::Tensor gaussian_filter(const torch::Tensor& x, double sigma_frames, int64_t dim = 0);
+
+/// Smooths values known where `weight` > 0 (weight broadcastable to x, e.g. a 0/1 frame mask):
+/// filter(x · w) / max(filter(w), peak), peak = the kernel's centre weight. With every frame known
+/// this is gaussian_filter(x); a lone known frame keeps its value and its neighbours get it times
+/// a Gaussian falloff (no jump where the known frames end). sigma 0 returns x · w.
+torch::Tensor masked_gaussian_filter(const torch::Tensor& x, const torch::Tensor& weight, double sigma_frames,
+                                     int64_t dim);
+
+}  // namespace lf::motion
