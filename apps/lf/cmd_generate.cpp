@@ -49,10 +49,13 @@ int cmd_generate(int argc, char** argv) {
   });
   if (bar) bar->finish();
   experiment::write_generation(out, cfg, result);
-  if (!a.quiet)
+  for (const auto& n : result.notes) std::fprintf(stderr, "lf generate: note: %s\n", n.c_str());
+  if (!a.quiet) {
     std::fprintf(stderr, "lf generate: %lld frames x %lld sample(s) in %.1f s -> %s\n",
                  static_cast<long long>(result.motion.size(1)), static_cast<long long>(result.motion.size(0)),
                  result.seconds_sample, out.c_str());
+    std::fprintf(stderr, "lf generate: %s\n", experiment::metrics_summary(result.metrics).c_str());
+  }
   return kExitOk;
 }
 

@@ -37,7 +37,9 @@ class StepHook {
   virtual ~StepHook() = default;
   /// Before the model call: may edit state.x_t (the edited x_t is used by the model AND the update).
   virtual void before_model(StepState&) {}
-  /// After the model call: may edit state.x0 (used by the update and returned at the last step).
+  /// After the model call: may edit state.x0 (used by the update and returned at the last step)
+  /// and state.x_t (the update then uses the edited x_t: DDIM derives its noise estimate from x_t
+  /// and x0, so moving x_t by sqrt(abar) times an x0 edit keeps the network's estimate).
   virtual void after_model(StepState&) {}
 };
 

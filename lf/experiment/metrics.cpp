@@ -1,6 +1,7 @@
 // lf/experiment/metrics.cpp — report.json metrics of a generation.
 #include "lf/experiment/metrics.h"
 
+#include <algorithm>
 #include <string>
 
 #include "lf/core/error.h"
@@ -77,6 +78,9 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
       one.set("person", l.person + 1);
       one.set("controlled_frames", e.controlled_frames);
       io::Json ej = errors_json(e);
+      // What meeting the path cost the leader's motion, beside the error itself.
+      if (T >= 2) ej.set("leader_foot_skating_ratio", eval::foot_skating_ratio(j[l.person], fps));
+      ej.set("leader_bone_length_std_m", eval::bone_length_std(j[l.person]));
       for (const auto& kv : ej.as_object()) one.set(kv.first, kv.second);
       per.push_back(ej);
       list.push_back(one);
@@ -98,7 +102,33 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
   }
   m.set("foot_skating_ratio", skate);
   m.set("bone_length_std_m", bones);
+  if (leaders.size() == 1 && T >= 2) {
+    const int64_t follower = 1 - leaders.front().person;
+    m.set("follower_foot_skating_ratio", eval::foot_skating_ratio(j[follower], fps));
+    m.set("follower_bone_length_std_m", eval::bone_length_std(j[follower]));
+  }
   return m;
+}
+
+std::string metrics_summary(const io::Json& m) {
+  auto num = [&](const io::Json& o, const char* k) { return o.contains(k) && o.at(k).is_number() ? o.at(k).as_number() : -1.0; };
+  std::vector<int64_t> leaders;
+  std::string out;
+  if (m.contains("leaders"))
+    for (const auto& l : m.at("leaders").as_array()) {
+      leaders.push_back(l.at("person").as_int() - 1);
+      out += fmt::format("{}leader {}: avg_err {:.3f} m, foot skating {:.3f}, bone-length std {:.2f} cm", out.empty() ? "" : " | ",
+                         l.at("person").as_int(), num(l, "avg_err_m"), num(l, "leader_foot_skating_ratio"),
+                         100 * num(l, "leader_bone_length_std_m"));
+    }
+  for (int64_t p = 0; p < kPersons; ++p) {
+    if (std::find(leaders.begin(), leaders.end(), p) != leaders.end()) continue;
+    const auto& sk = m.at("foot_skating_ratio")[static_cast<size_t>(p)];
+    out += fmt::format("{}person {}: foot skating {:.3f}, bone-length std {:.2f} cm", out.empty() ? "" : " | ", p + 1,
+                       sk.is_number() ? sk.as_number() : -1.0, 100 * m.at("bone_length_std_m")[static_cast<size_t>(p)].as_number());
+  }
+  out += fmt::format(" | penetration {:.0f}/{:.0f} frames", num(m, "penetration_frames"), num(m, "frames"));
+  return out;
 }
 
 io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,

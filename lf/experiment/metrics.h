@@ -23,8 +23,10 @@ struct LeaderTarget {
 };
 
 /// Metrics of one generated pair. joints (2, T, 22, 3) metres, y up.
-///   leaders given: avg_err_m, traj_err_50cm, traj_err_20cm, loc_err_50cm, loc_err_20cm (mean over
-///   the leaders) and "leaders": [{person (1-based), controlled_frames, the same five}];
+///   leaders given: avg_err_m, traj_err_50cm, traj_err_20cm, loc_err_50cm, loc_err_20cm,
+///   leader_foot_skating_ratio, leader_bone_length_std_m (mean over the leaders) and "leaders":
+///   [{person (1-based), controlled_frames, the same seven}]; one leader: follower_foot_skating_ratio,
+///   follower_bone_length_std_m;
 ///   always: frames, penetration_frames, penetration_ratio, max_penetration_m, mean_penetration_m,
 ///   foot_skating_ratio [p1, p2], bone_length_std_m [p1, p2].
 io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
@@ -35,6 +37,11 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
 /// per-leader entries per leader) plus "per_sample": [pair_metrics of each].
 io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
                             const motion::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
+
+/// One line for people, the path error never without its cost: "leader 1: avg_err 0.043 m, foot
+/// skating 0.12, bone-length std 0.41 cm | person 2: foot skating 0.10 | penetration 3/150 frames"
+/// (per person when no leader). `metrics` as generation_metrics returns it (sample means for N > 1).
+std::string metrics_summary(const io::Json& metrics);
 
 /// The guidance terms' per-step records as a JSON array (term-specific fields only: pace records
 /// carry trajectory errors, adapter records collision counts), plus per-term totals:

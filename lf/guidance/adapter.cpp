@@ -10,6 +10,7 @@
 #include "lf/guidance/ksa_objective.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/motion/features.h"
+#include "lf/motion/temporal.h"
 
 namespace lf::guidance {
 namespace {
@@ -53,7 +54,7 @@ torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, co
   return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames);
 }
 
-torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) const {
+torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
   LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
   to_device(x0.device(), x0.scalar_type());
   const auto& norm = *norm_d_;
@@ -83,24 +84,38 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) con
   auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;        // (B, T, 3)
   auto horiz = torch::ones({kCoords}, dir.options());
   horiz[1] = 0;
-  auto hc = horiz * cf;                                                           // (B, T, 3) free entries
+  // frames "colliding": only the colliding frames move (each on its own); "all": a smooth offset
+  // off = G(u) over every frame (G the Gaussian over frames), the losses counted on the colliding
+  // frames and their neighbours, so the follower's path bends instead of jumping.
+  const bool smooth = cfg_.frames == "all";
+  auto loss_frames = colliding;                                                   // (B, T) bool
+  if (smooth && cfg_.dilate_frames > 0) {
+    const int64_t w = 2 * cfg_.dilate_frames + 1;
+    loss_frames = torch::max_pool1d(colliding.to(torch::kFloat32).unsqueeze(1), {w}, {1}, {cfg_.dilate_frames})
+                      .squeeze(1) > 0.5;                                          // (B, T)
+  }
+  auto hc = smooth ? horiz.expand_as(push).clone() : horiz * cf;                  // (B, T, 3) free entries
+  auto G = [&](const torch::Tensor& u) { return smooth ? lf::motion::gaussian_filter(u, cfg_.smooth_sigma, 1) : u; };
   torch::Tensor off_final, loss_before, loss_after;                               // () each
   {
     // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
     torch::NoGradGuard no_grad;
-    RigidOffsetObjective objective(ja, jb, colliding, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity});
+    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity});
     auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
     torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
-    loss_before = loss(ja, jb + push.unsqueeze(-2), colliding, caps);
+    loss_before = loss(ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
     for (int64_t i = 0; i < cfg_.iters; ++i) {
-      var.mutable_grad() = objective.grad(push + var * hc) * hc;
+      // d S(G(push + var·hc)) / d var = hc · G^T(∇S), G symmetric (up to the replicated edges).
+      var.mutable_grad() = G(objective.grad(G(push + var * hc))) * hc;
       opt.step();
     }
-    off_final = push + var.detach() * hc;
-    loss_after = loss(ja, jb + off_final.unsqueeze(-2), colliding, caps);
+    off_final = G(push + var.detach() * hc);
+    loss_after = loss(ja, jb + off_final.unsqueeze(-2), loss_frames, caps);
   }
   auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
-  fb_new.add_(offset_delta(off_final, /*rigid=*/true) / std_all);
+  auto delta = offset_delta(off_final, /*rigid=*/true);                          // (B, T, 262)
+  if (!edit_velocity) delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
+  fb_new.add_(delta / std_all);
   auto jb_new = lf::motion::positions(norm.denormalize(fb_new));
   auto after = motion::penetration(ja, jb_new, caps).colliding.sum().to(torch::kFloat64);
   // The pass's second and last synchronisation: (3) -> host.
@@ -116,7 +131,9 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result) con
 void Adapter::after_model(lf::diffusion::StepState& s) {
   if (std::find(steps_.begin(), steps_.end(), s.k) == steps_.end()) return;
   AdapterResult r;
-  s.x0 = adapt(s.x0, &r);
+  auto edited = adapt(s.x0, &r, cfg_.edit_velocity == "every" || s.k == 0);
+  if (cfg_.carry_edit && r.collision_frames_before > 0) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
+  s.x0 = edited;
   StepStats st;
   st.term = "adapter";
   st.iteration = s.iteration;

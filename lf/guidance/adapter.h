@@ -2,9 +2,10 @@
 // a diffusion StepHook acting on the predicted x0 at `num_steps` steps spread evenly inside its
 // window: capsule collision test between leader and follower; on collision, "reverse motion" (push
 // the follower's colliding frames apart horizontally by the penetration depth + push_m), then Adam
-// on the follower's per-frame horizontal offsets of the colliding frames against
-// L_joint (joint_hinge_loss + capsule_hinge_loss) + lambda_velocity * L_velocity. Only the
-// follower's 262 channels are written; the leader's are left bit for bit.
+// on the follower's horizontal offsets against L_joint (joint_hinge_loss + capsule_hinge_loss) +
+// lambda_velocity * L_velocity — per colliding frame (frames: colliding), or as one smooth offset
+// over all frames (frames: all, smooth_sigma, dilate_frames). Only the follower's 262 channels
+// are written; the leader's are left bit for bit.
 #pragma once
 
 #include <torch/torch.h>
@@ -38,8 +39,9 @@ class Adapter : public lf::diffusion::StepHook {
 
   /// One adapter pass on a normalised pair x0 (B, T, 524); returns the edited x0 (B, T, 524).
   /// The batch is optimised at once (Adam is elementwise and the loss a sum over samples, so each
-  /// sample moves as if alone); samples without a collision are left bit for bit.
-  torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr) const;
+  /// sample moves as if alone); samples without a collision are left bit for bit. edit_velocity:
+  /// the follower's velocity channels follow the offset (else only its positions move).
+  torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
   const std::vector<StepStats>& stats() const { return stats_; }

@@ -1,6 +1,8 @@
 #include "lf/guidance/config.h"
 
 #include <cmath>
+#include <initializer_list>
+#include <string>
 
 #include "lf/core/error.h"
 
@@ -21,6 +23,17 @@ void check_window(const char* where, const std::vector<double>& w, const std::st
     LF_CHECK(w[1] >= 0 && std::floor(w[0]) == w[0] && std::floor(w[1]) == w[1],
              "{}.window: got [{}, {}], expected non-negative integer step indices", where, w[0], w[1]);
   }
+}
+
+/// The choice fields are checked here too, not only when a config comes from YAML: a config built
+/// in C++ with an unknown value must fail, not fall back to some branch.
+void check_choice(const char* key, const std::string& value, std::initializer_list<const char*> allowed) {
+  std::string list;
+  for (const char* a : allowed) {
+    if (value == a) return;
+    list += list.empty() ? a : std::string(", ") + a;
+  }
+  LF_CHECK(false, "{}: got \"{}\", expected one of {}", key, value, list);
 }
 
 }  // namespace
@@ -47,9 +60,37 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("optimizer", optimizer, {"optimiser of the x0 trajectory loss", {}, {"adam", "sgd"}});
   v.field("opt_steps", opt_steps,
           {"where x0 is optimised: every step (all) or only inside the window", {}, {"all", "window"}});
+  v.field("noise", noise,
+          {"noised_target: q_sample the target with fresh noise, or shift x_t by sqrt(abar) times the change of x0 "
+           "(the sample keeps its own noise; needs the previous step's x0, else fresh)", {}, {"fresh", "shift"}});
+  v.field("smooth_sigma", smooth_sigma,
+          {"Gaussian smoothing of the x0 offset over frames, in frames (0 = off); normalised so that a lone "
+           "constrained frame keeps its full correction", lf::Range{0, 1000}});
+  v.field("late_scale", late_scale,
+          {"scale of the x0 offset at the steps after the window (opt_steps all): 1 = as inside (an exact "
+           "projection with enough iterations), 0 = the network's own x0", lf::Range{0, 1}});
+  v.field("edit_velocity", edit_velocity,
+          {"rigid mode: the velocity channels follow the offset at every step, or only on the returned x0 (final)",
+           {}, {"every", "final"}});
+  v.field("carry_edit", carry_edit,
+          {"also move x_t by sqrt(abar) times the x0 edit, so that the DDIM update keeps the network's noise "
+           "estimate and the edit carries into x_(t-1); false: the update re-derives the noise from the edited x0, "
+           "which cancels most of an edit at low noise (only the last step's edit then survives in full)"});
 }
 
-void PaceControllerConfig::validate() const { check_window("pace", window, window_unit); }
+void PaceControllerConfig::validate() const {
+  check_choice("pace.leader", leader, {"1", "2", "both"});
+  check_choice("pace.window_unit", window_unit, {"fraction", "step"});
+  check_window("pace", window, window_unit);
+  check_choice("pace.mode", mode, {"root", "rigid"});
+  check_choice("pace.optimizer", optimizer, {"adam", "sgd"});
+  check_choice("pace.opt_steps", opt_steps, {"all", "window"});
+  check_choice("pace.noise", noise, {"fresh", "shift"});
+  check_choice("pace.edit_velocity", edit_velocity, {"every", "final"});
+  LF_CHECK(smooth_sigma >= 0 && late_scale >= 0 && late_scale <= 1 && opt_iters >= 0 && opt_lr >= 0,
+           "pace: smooth_sigma ({}), opt_iters ({}) and opt_lr ({}) must be >= 0 and late_scale ({}) in [0, 1]",
+           smooth_sigma, opt_iters, opt_lr, late_scale);
+}
 
 void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("enabled", enabled, {"run the Kinematic Synchronization Adapter on the follower"});
@@ -64,10 +105,30 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("iters", iters, {"Adam iterations on the follower's offsets per run", lf::Range{0, kMaxIters}});
   v.field("lr", lr, {"Adam learning rate (m)", lf::Range{0, kMaxLr}});
   v.field("push_m", push_m, {"reverse-motion margin added to the penetration depth (m)", lf::Range{0, 10}});
+  v.field("frames", frames,
+          {"which frames move: only the colliding ones (a per-frame jump), or all frames with a smooth offset", {},
+           {"colliding", "all"}});
+  v.field("smooth_sigma", smooth_sigma, {"frames all: Gaussian smoothing of the offset over frames, in frames",
+                                         lf::Range{0, 1000}});
+  v.field("dilate_frames", dilate_frames,
+          {"frames all: the losses also count frames this many frames from a collision", lf::Range{0, 100000}});
+  v.field("edit_velocity", edit_velocity,
+          {"the follower's velocity channels follow its offset at every run, or only at the final step", {},
+           {"every", "final"}});
+  v.field("carry_edit", carry_edit, {"as pace.carry_edit: the follower's x0 edit also moves x_t by sqrt(abar) times it"});
   v.group("capsules", capsules, "body capsules of the collision test");
 }
 
-void AdapterConfig::validate() const { check_window("adapter", window, window_unit); }
+void AdapterConfig::validate() const {
+  check_choice("adapter.window_unit", window_unit, {"fraction", "step"});
+  check_window("adapter", window, window_unit);
+  check_choice("adapter.frames", frames, {"colliding", "all"});
+  check_choice("adapter.edit_velocity", edit_velocity, {"every", "final"});
+  LF_CHECK(num_steps >= 1 && iters >= 0 && lr >= 0 && smooth_sigma >= 0 && dilate_frames >= 0 && delta >= 0 &&
+               capsule_margin >= 0 && lambda_velocity >= 0 && push_m >= 0,
+           "adapter: num_steps must be >= 1 and iters, lr, smooth_sigma, dilate_frames, delta, capsule_margin, "
+           "lambda_velocity, push_m >= 0");
+}
 
 void GuidanceConfig::visit_fields(lf::FieldVisitor& v) {
   v.group("pace", pace, "Pace Controller (leader)");

@@ -31,21 +31,31 @@ struct PaceControllerConfig : lf::Config {
                                            ///< residual shrinks by |1 - 2 lr| per iteration)
   std::string optimizer = "sgd";           ///< "sgd" | "adam" (Adam's steps are ~lr metres each)
   std::string opt_steps = "all";           ///< "all" | "window": steps at which x0 is optimised
+  std::string noise = "shift";             ///< noised target: "fresh" noise, or "shift" x_t by sqrt(abar) x the x0 change (keeps x_t's noise)
+  double smooth_sigma = 5;                 ///< Gaussian smoothing of the x0 offset over frames (0 = per-frame offsets)
+  double late_scale = 1;                   ///< scale of the x0 offset at the steps after the window (1 = as inside; 0 = none)
+  std::string edit_velocity = "every";     ///< rigid offsets edit the velocity channels at "every" step or only the "final" one
+  bool carry_edit = true;                  ///< x_t += sqrt(abar) x the x0 edit: the update keeps the network's noise estimate
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };
 
 struct AdapterConfig : lf::Config {
   bool enabled = true;
-  std::vector<double> window{0.7, 0.3};    ///< {hi, lo} (same units as window_unit)
+  std::vector<double> window{0.7, 0.0};    ///< {hi, lo} (same units as window_unit)
   std::string window_unit = "fraction";    ///< "fraction" | "step"
-  int64_t num_steps = 3;                   ///< steps, evenly spread inside the window, where it runs
+  int64_t num_steps = 6;                   ///< steps, evenly spread inside the window, where it runs
   double delta = 0.2;                      ///< L_joint hinge distance between same-index joints (m)
   double capsule_margin = 0.02;            ///< extra clearance in the capsule hinge loss (m)
   double lambda_velocity = 0.1;            ///< weight of L_velocity (velocity similarity penalty)
   int64_t iters = 30;                      ///< optimiser iterations on the follower per run
   double lr = 0.02;                        ///< Adam learning rate (m) on the follower's offsets
   double push_m = 0.05;                    ///< reverse-motion margin added to the penetration depth (m)
+  std::string frames = "all";              ///< offsets of the "colliding" frames only, or of "all" frames (smoothed)
+  double smooth_sigma = 5;                 ///< frames = all: Gaussian smoothing of the follower's offset over frames
+  int64_t dilate_frames = 10;              ///< frames = all: the loss also counts frames this close to a collision
+  std::string edit_velocity = "every";     ///< the follower's velocity channels follow its offset at "every" run or only the "final" step
+  bool carry_edit = true;                  ///< as pace.carry_edit, for the follower's edit
   motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;

@@ -8,6 +8,7 @@
 #include "lf/core/random.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
+#include "lf/motion/temporal.h"
 
 namespace lf::guidance {
 namespace {
@@ -81,6 +82,12 @@ bool PaceController::in_window(int64_t k) const {
   return k >= 0 && k < static_cast<int64_t>(in_window_.size()) && in_window_[static_cast<size_t>(k)];
 }
 
+bool PaceController::after_window(int64_t k) const {
+  for (int64_t j = k; j < static_cast<int64_t>(in_window_.size()); ++j)
+    if (in_window_[static_cast<size_t>(j)]) return !in_window(k);  // a window step came before k
+  return false;
+}
+
 StepStats& PaceController::stats_for(const lf::diffusion::StepState& s) {
   if (stats_.empty() || stats_.back().iteration != s.iteration) {
     StepStats st;
@@ -135,7 +142,9 @@ void PaceController::before_model(lf::diffusion::StepState& s) {
   const auto& norm = *norm_d_;
   auto x = s.x_t.clone();                                                         // (B, T, 524)
   const double sa = std::sqrt(s.alpha_bar), s1 = std::sqrt(1.0 - s.alpha_bar);
-  const bool have_ref = rigid_ && last_x0_.defined() && last_x0_.sizes() == s.x_t.sizes();
+  const bool have_prev = last_x0_.defined() && last_x0_.sizes() == s.x_t.sizes();
+  const bool have_ref = rigid_ && have_prev;
+  const bool shift = cfg_.noise == "shift";
   for (int64_t p : leaders_) {
     auto xl = person(x, p);                                                       // (B, T, 262) view
     auto tgt = points_d_.select(1, p);                                            // (B, T, 3)
@@ -157,7 +166,12 @@ void PaceController::before_model(lf::diffusion::StepState& s) {
       dims = torch::cat({mb, torch::zeros({B, T, kFeatDim - kCoords}, mb.options())}, -1);
     }
     auto value = norm.normalize(feat);                                           // (B, T, 262)
-    if (cfg_.noised_target) value = value * sa + lf::randn({B, T, kFeatDim}, gen_, dev) * s1;  // q_sample at t
+    if (cfg_.noised_target && shift && have_prev) {
+      // x_t = sqrt(abar) x0 + sqrt(1 - abar) eps: move x0's part to the target, keep the noise.
+      value = xl + (value - person(last_x0_, p)) * sa;
+    } else if (cfg_.noised_target) {
+      value = value * sa + lf::randn({B, T, kFeatDim}, gen_, dev) * s1;          // q_sample at t, fresh noise
+    }
     xl.copy_(torch::where(dims, value, xl));
   }
   s.x_t = x;
@@ -198,12 +212,20 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
       }
       off_final = off.detach();
     }
-    // Velocities follow the offset only on the returned x0 (k = 0): applied at every step, the
-    // velocity edits of a jittery x0 feed back through the DDIM update and diverge (golden tiny).
-    auto delta = offset_delta(off_final * mf, rigid_);
-    if (rigid_ && s.k != 0) delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
+    // A smooth offset over frames (normalised: a lone constrained frame keeps its correction),
+    // scaled down after the window so that the network's own late x0 is kept.
+    auto frame_w = mf.amax(-1, true);                                              // (B, T, 1)
+    auto off = lf::motion::masked_gaussian_filter(off_final * mf, frame_w, cfg_.smooth_sigma, 1);  // (B, T, 3)
+    if (after_window(s.k)) off = off * cfg_.late_scale;
+    // edit_velocity final: velocities follow the offset only on the returned x0 (k = 0); on the
+    // random-weight golden model per-frame offsets of metres fed back through the velocity
+    // channels make the DDIM update diverge. Smooth offsets of a trained model can edit them always.
+    auto delta = offset_delta(off, rigid_);
+    if (rigid_ && cfg_.edit_velocity == "final" && s.k != 0)
+      delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
     xl.add_(delta / std_all);
   }
+  if (cfg_.carry_edit) s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);  // keep the network's noise estimate
   s.x0 = x0;
   last_x0_ = x0;
   // (2, 4) -> host: the step's only synchronisation.

@@ -57,6 +57,8 @@ class PaceController : public lf::diffusion::StepHook {
 
  private:
   bool in_window(int64_t k) const;
+  /// True for the steps that come after the window in sampling order (k below it).
+  bool after_window(int64_t k) const;
   StepStats& stats_for(const lf::diffusion::StepState& s);
   /// Copies the normaliser and the targets to device d (once per device).
   void to_device(torch::Device d);

@@ -89,8 +89,14 @@ TEST(Window, FractionOfDdim50IsTheMidStage) {
   for (int64_t k = 0; k < 50; ++k) EXPECT_EQ(steps[k], k >= 30 && k <= 40) << "k=" << k;
   EXPECT_THROW(window_steps({0.3, 0.7}, "fraction", sched.timestep_map, 1000), lf::Error);
   EXPECT_THROW(window_steps({1.5, 0.3}, "fraction", sched.timestep_map, 1000), lf::Error);
-  Adapter a(AdapterConfig{}, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
+  AdapterConfig mid;
+  mid.window = {0.7, 0.3};
+  mid.num_steps = 3;
+  Adapter a(mid, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
   EXPECT_EQ(a.active_steps(), (std::vector<int64_t>{35, 25, 15}));
+  // The default acts until the end: 6 steps from the window's start down to the last step.
+  Adapter d(AdapterConfig{}, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
+  EXPECT_EQ(d.active_steps(), (std::vector<int64_t>{35, 28, 21, 14, 7, 0}));
 }
 
 TEST(GuidanceConfigTest, ValidationAndKeys) {
@@ -113,6 +119,26 @@ TEST(GuidanceConfigTest, ValidationAndKeys) {
 }
 
 // ---------------------------------------------------------------- golden tiny model, DDIM-50
+
+/// The projection settings (lf's defaults before the carried edit; the "projection" variant of
+/// configs/ablate/walk_guidance_leader*.yaml): x0 projected onto the path at every step without
+/// carrying the edit into x_t, per-frame offsets, velocities edited on the returned x0 only; the
+/// adapter on the colliding frames at 3 mid steps. The golden tiny model has random weights, so its
+/// x0 is metres off any path and jitters by metres per frame: a carried edit with velocity
+/// channels makes its DDIM update diverge (defaults are for trained networks, docs/guidance.md).
+GuidanceConfig projection_config() {
+  GuidanceConfig g;
+  g.pace.carry_edit = false;
+  g.pace.smooth_sigma = 0;
+  g.pace.late_scale = 1;
+  g.pace.edit_velocity = "final";
+  g.pace.noise = "fresh";
+  g.adapter.frames = "colliding";
+  g.adapter.carry_edit = false;
+  g.adapter.window = {0.7, 0.3};
+  g.adapter.num_steps = 3;
+  return g;
+}
 
 class PaceGolden : public ::testing::Test {
  protected:
@@ -157,10 +183,10 @@ class PaceGolden : public ::testing::Test {
 std::unique_ptr<model::InterGen> PaceGolden::model_;
 
 TEST_F(PaceGolden, EveryTermDisabledIsBitIdenticalToUnguided) {
-  GuidanceConfig g;
-  g.pace.enabled = false;
-  g.adapter.enabled = false;
-  GuidanceChain chain(g, {circle(1.0, kFrames)}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
+  GuidanceConfig g0;
+  g0.pace.enabled = false;
+  g0.adapter.enabled = false;
+  GuidanceChain chain(g0, {circle(1.0, kFrames)}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
   EXPECT_TRUE(chain.empty());
   auto plain = run({});
   auto hooked = run({&chain});
@@ -181,7 +207,7 @@ TEST_F(PaceGolden, ControllerCutsTheLeaderTrajectoryError) {
   auto plain = run({});
   for (const auto& sh : shapes()) {
     for (const std::string mode : {"rigid", "root"}) {
-      GuidanceConfig g;
+      GuidanceConfig g = projection_config();
       g.adapter.enabled = false;
       g.pace.mode = mode;
       GuidanceChain chain(g, {sh.traj}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps, kSeed);
@@ -204,7 +230,7 @@ TEST_F(PaceGolden, ControllerCutsTheLeaderTrajectoryError) {
 TEST_F(PaceGolden, CleanTargetAndSgdAlsoWork) {
   auto tr = circle(1.0, kFrames);
   auto plain = run({});
-  GuidanceConfig g;
+  GuidanceConfig g = projection_config();
   g.adapter.enabled = false;
   g.pace.noised_target = false;
   g.pace.optimizer = "sgd";
@@ -224,7 +250,7 @@ TEST_F(PaceGolden, WindowOnlyAndAdamVariantsAreMeasured) {
   auto tr = circle(1.0, kFrames);
   const double off = avg_err(run({}), tr);
   for (const std::string variant : {"window", "adam"}) {
-    GuidanceConfig g;
+    GuidanceConfig g = projection_config();
     g.adapter.enabled = false;
     if (variant == "window") g.pace.opt_steps = "window";
     if (variant == "adam") {
@@ -240,7 +266,7 @@ TEST_F(PaceGolden, WindowOnlyAndAdamVariantsAreMeasured) {
 
 TEST_F(PaceGolden, LeaderTwoIsGuidedAndPersonOneIsNot) {
   auto tr = line(2.0, kFrames, 1.0);
-  GuidanceConfig g;
+  GuidanceConfig g = projection_config();
   g.adapter.enabled = false;
   g.pace.leader = "2";
   GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
@@ -253,7 +279,7 @@ TEST_F(PaceGolden, LeaderTwoIsGuidedAndPersonOneIsNot) {
 
 TEST_F(PaceGolden, FullChainRunsAndKeepsTheTrajectory) {
   auto tr = circle(1.0, kFrames);
-  GuidanceConfig g;
+  GuidanceConfig g = projection_config();
   GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
   auto guided = run({&chain});
   EXPECT_LE(avg_err(guided, tr), 0.05);
@@ -298,11 +324,15 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   diffusion::StepState s;
   s.k = 20;  // not an active step
   s.x0 = x0.clone();
+  s.x_t = torch::zeros_like(x0);
+  s.alpha_bar = 0.25;
   a.after_model(s);
   EXPECT_TRUE(torch::equal(s.x0, x0));
-  s.k = 25;
+  s.k = 28;
   a.after_model(s);
   EXPECT_TRUE(torch::equal(s.x0, out));
+  // carry_edit: x_t moved by sqrt(abar) times the edit, so DDIM keeps the network's noise estimate.
+  EXPECT_TRUE(lf::test::AllClose(s.x_t, (out - x0) * 0.5, 1e-6));
   ASSERT_EQ(a.stats().size(), 1u);
   EXPECT_EQ(a.stats()[0].collision_frames_before, kFrames);
   // A batch is optimised at once but each sample as if alone; a sample without collision (the

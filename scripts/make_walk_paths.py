@@ -1,0 +1,54 @@
+#!/usr/bin/env python3
+"""Writes the walking-speed evaluation paths of docs/guidance.md into configs/trajectories/walk/:
+150 frames (5 s at 30 fps), constant speed along each curve, in the canonical frame (start at the
+origin heading +Z). Each path also comes shifted 1.2 m to +X (person 1's left), for leader 2,
+who starts beside person 1. Needs only numpy:  python3 scripts/make_walk_paths.py"""
+import os
+import numpy as np
+
+FRAMES, FPS, LEFT = 150, 30, 1.2
+OUT = os.path.join(os.path.dirname(__file__), "..", "configs", "trajectories", "walk")
+
+
+def curve(name):
+    t = np.linspace(0.0, 1.0, 4001)
+    if name == "s_curve":     # 6 m forward, 1 m to each side
+        z, x = 6.0 * t, 1.0 * np.sin(2 * np.pi * t)
+    elif name == "figure_eight":  # a lemniscate of Gerono, 3 m long, 1.2 m wide
+        th = 2 * np.pi * t
+        z, x = 1.5 * np.sin(th), 0.6 * np.sin(2 * th)
+    elif name == "spiral":    # 1.25 turns, radius 0.5 -> 1.5 m, around (r0, 0) so it starts at the origin
+        th = 2.5 * np.pi * t
+        r = 0.5 + (1.0 / (2.5 * np.pi)) * th
+        x, z = 0.5 - r * np.cos(th), r * np.sin(th)
+    elif name == "zigzag":    # 5 m forward, 4 legs of +-0.6 m, corners rounded
+        z = 5.0 * t
+        x = 0.6 * (2 / np.pi) * np.arcsin(np.sin(4 * np.pi * t))
+        x = np.convolve(np.pad(x, 100, mode="edge"), np.ones(201) / 201, mode="valid")
+    elif name == "line":      # straight, 5 m
+        z, x = 5.0 * t, 0.0 * t
+    else:
+        raise ValueError(name)
+    return np.stack([x - x[0], z - z[0]], 1)
+
+
+def constant_speed(p):
+    seg = np.linalg.norm(np.diff(p, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    u = np.linspace(0.0, s[-1], FRAMES)
+    return np.stack([np.interp(u, s, p[:, 0]), np.interp(u, s, p[:, 1])], 1), s[-1]
+
+
+if __name__ == "__main__":
+    os.makedirs(OUT, exist_ok=True)
+    for name in ["s_curve", "figure_eight", "spiral", "zigzag", "line"]:
+        pts, length = constant_speed(curve(name))
+        for suffix, dx in [("", 0.0), ("_left", LEFT)]:
+            path = os.path.join(OUT, f"{name}{suffix}.csv")
+            with open(path, "w") as f:
+                f.write(f"# {name}: {length:.2f} m in {FRAMES} frames ({length / FRAMES * FPS:.2f} m/s); "
+                        f"made by scripts/make_walk_paths.py{', shifted %.1f m to +X (leader 2)' % dx if dx else ''}\n")
+                f.write("x,z\n")
+                for x, z in pts:
+                    f.write(f"{x + dx:.4f},{z:.4f}\n")
+            print(path, f"{length:.2f} m, {length / FRAMES * FPS:.2f} m/s")
