@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # scripts/demo.sh — the README's main command. Installs missing Debian packages, builds lf (reusing
-# build/), then generates "Two people are dancing together." with the leader (person 1) on a 1 m
-# circle under both guidance modules, renders it, exports it, and (when ../shared is there) checks
-# parity against the reference outputs. Weights: the built-in model models/lf-tiny-cmu.pt (trained
-# with lf train on real mocap; it carries its own vocabulary and statistics, so no file from
-# ../shared is needed — models/README.md).
+# build/), then generates "Two people walk together, one leading the other." with the leader
+# (person 1) on a 7.4 m S-curve at walking speed under both guidance modules, renders it, exports
+# it, and (when ../shared is there) checks parity against the reference outputs. Weights: the
+# built-in model models/lf-mocap.pt (trained with lf train on real mocap; it carries its own
+# vocabulary and statistics, so no file from ../shared is needed — models/README.md).
 # Outputs: out/demo/{motion.npy, joints.npy, report.json, config.yaml, trajectory_1.csv,
 #   render.mp4, contact_sheet.png, person1.bvh, person2.bvh, pair.bvh, joints.json}.
 # Pass --checkpoint FILE (a converted InterGen checkpoint) and --config configs/generate/intergen.yaml
@@ -13,6 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/deps.sh
 lf_install_deps
+echo "demo: building lf (first time: about 10 min on 2 cores; later builds reuse build/)" >&2
 lf_build build lf_cli >/dev/null
 
 SHARED="${LF_SHARED_DIR:-../shared}"
@@ -21,8 +22,8 @@ args=("$@")
 # Default: the built-in model. Pass --config FILE --checkpoint FILE for converted InterGen weights.
 [ ${#args[@]} -eq 0 ] && args=(--config configs/generate/builtin.yaml)
 LF=./build/apps/lf/lf
-$LF generate "${args[@]}" --text "Two people are dancing together." \
-  --trajectory configs/trajectories/circle_r1.csv --leader 1 --out out/demo
+$LF generate "${args[@]}" --text "Two people walk together, one leading the other." \
+  --trajectory configs/trajectories/walk/s_curve.csv --leader 1 --out out/demo
 $LF render out/demo
 $LF export out/demo --format bvh,json,npy --out out/demo
 echo "demo: wrote $(ls out/demo | tr '\n' ' ')to out/demo/"
