@@ -51,7 +51,7 @@ torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, co
   auto l_joint = joint_hinge_loss(ja, jb, cfg_.delta, frames) +
                  capsule_hinge_loss(ja, jb, caps, cfg_.capsule_margin, frames);
   if (cfg_.lambda_velocity == 0 || ja.size(-3) < 2) return l_joint;
-  return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames);
+  return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames, kVelocityCosEps, cfg_.velocity_margin);
 }
 
 torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
@@ -100,7 +100,7 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
   {
     // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
     torch::NoGradGuard no_grad;
-    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity});
+    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity, cfg_.velocity_margin});
     auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
     torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
     loss_before = loss(ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
@@ -117,7 +117,12 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
   if (!edit_velocity) delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
   fb_new.add_(delta / std_all);
   auto jb_new = lf::motion::positions(norm.denormalize(fb_new));
-  auto after = motion::penetration(ja, jb_new, caps).colliding.sum().to(torch::kFloat64);
+  // Do no harm: a sample whose colliding frames would grow keeps its x0 (per sample, on the device).
+  auto per_after = motion::penetration(ja, jb_new, caps).colliding.sum(-1);       // (B)
+  auto per_before = colliding.sum(-1);                                            // (B)
+  auto worse = per_after > per_before;                                            // (B) bool
+  out = torch::where(worse.view({-1, 1, 1}), x0, out);
+  auto after = torch::where(worse, per_before, per_after).sum().to(torch::kFloat64);
   // The pass's second and last synchronisation: (3) -> host.
   auto host = torch::stack({loss_before.to(torch::kFloat64), loss_after.to(torch::kFloat64), after}).to(torch::kCPU);
   auto h = host.accessor<double, 1>();

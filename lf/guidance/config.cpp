@@ -102,6 +102,9 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("delta", delta, {"L_joint hinge distance between same-index joints (m)", lf::Range{0, 10}});
   v.field("capsule_margin", capsule_margin, {"extra clearance of the capsule hinge loss (m)", lf::Range{0, 1}});
   v.field("lambda_velocity", lambda_velocity, {"weight of the velocity-similarity penalty", lf::Range{0, 1e6}});
+  v.field("velocity_margin", velocity_margin,
+          {"the penalty counts max(0, cos - margin) per joint and frame: only near-identical velocities; <= -1 = the "
+           "plain sum of cosines, which rewards moving against the leader", lf::Range{-2, 1}});
   v.field("iters", iters, {"Adam iterations on the follower's offsets per run", lf::Range{0, kMaxIters}});
   v.field("lr", lr, {"Adam learning rate (m)", lf::Range{0, kMaxLr}});
   v.field("push_m", push_m, {"reverse-motion margin added to the penetration depth (m)", lf::Range{0, 10}});

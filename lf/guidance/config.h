@@ -48,6 +48,7 @@ struct AdapterConfig : lf::Config {
   double delta = 0.2;                      ///< L_joint hinge distance between same-index joints (m)
   double capsule_margin = 0.02;            ///< extra clearance in the capsule hinge loss (m)
   double lambda_velocity = 0.1;            ///< weight of L_velocity (velocity similarity penalty)
+  double velocity_margin = 0.9;            ///< L_velocity counts max(0, cos - margin) per joint and frame (<= -1: plain cosines)
   int64_t iters = 30;                      ///< optimiser iterations on the follower per run
   double lr = 0.02;                        ///< Adam learning rate (m) on the follower's offsets
   double push_m = 0.05;                    ///< reverse-motion margin added to the penetration depth (m)

@@ -58,7 +58,7 @@ torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Ten
 }
 
 torch::Tensor velocity_similarity_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                       const torch::Tensor& frame_mask, double eps) {
+                                       const torch::Tensor& frame_mask, double eps, double margin) {
   check_pair(joints_a, joints_b, "velocity_similarity_loss");
   LF_CHECK(joints_a.dim() >= 3 && joints_a.size(-3) >= 2,
            "velocity_similarity_loss: got joints of shape {}, expected (..., T, 22, 3) with T >= 2", shape_of(joints_a));
@@ -68,6 +68,7 @@ torch::Tensor velocity_similarity_loss(const torch::Tensor& joints_a, const torc
   auto va = joints_a.narrow(tdim, 1, T - 1) - joints_a.narrow(tdim, 0, T - 1);  // (..., T-1, 22, 3)
   auto vb = joints_b.narrow(tdim, 1, T - 1) - joints_b.narrow(tdim, 0, T - 1);
   auto cos = (va * vb).sum(-1) / (safe_norm(va) * safe_norm(vb) + eps);  // (..., T-1, 22)
+  if (margin > -1) cos = torch::relu(cos - margin);                        // hinge: only near-copies count
   auto per_frame = cos.sum(-1);                                           // (..., T-1)
   auto lead = joints_a.sizes().slice(0, tdim + 1);
   auto w = frame_weights(frame_mask, lead, per_frame.options(), "velocity_similarity_loss");  // (..., T)

@@ -38,7 +38,11 @@ torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Ten
 /// the leader, so we normalise it to the cosine (scale-free, in [-1, 1] per term); minimising it
 /// pushes the two velocities apart. joints (..., T, 22, 3) with T >= 2; frame_mask optional (..., T):
 /// velocity t counts where both frames t−1 and t are on.
+/// margin > −1 turns each term into the hinge max(0, cos − margin): only velocities more alike than
+/// `margin` (the homogenisation the paper guards against) are penalised, and a follower walking the
+/// leader's way is not rewarded for turning against it. margin <= −1: the plain cosine sum above.
 torch::Tensor velocity_similarity_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                       const torch::Tensor& frame_mask = {}, double eps = kVelocityCosEps);
+                                       const torch::Tensor& frame_mask = {}, double eps = kVelocityCosEps,
+                                       double margin = -1);
 
 }  // namespace lf::guidance

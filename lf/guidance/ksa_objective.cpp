@@ -83,6 +83,8 @@ torch::Tensor RigidOffsetObjective::grad(const torch::Tensor& offset) const {
   auto nb = safe_norm(vb);                                                         // (..., T-1, 22)
   auto den = na_ * nb + kVelocityCosEps;
   auto dcos = va_ / den.unsqueeze(-1) - (dot3(va_, vb) * na_ / (nb * den * den)).unsqueeze(-1) * vb;
+  if (w_.velocity_margin > -1)  // the hinge's gradient: only terms above the margin
+    dcos = dcos * (dot3(va_, vb) / den > w_.velocity_margin).to(dcos.scalar_type()).unsqueeze(-1);
   auto gv = dcos.sum(-2) * w_vel_;                                                 // (..., T-1, 3)
   g.narrow(tdim_, 1, T - 1).add_(gv);
   g.narrow(tdim_, 0, T - 1).sub_(gv);

@@ -19,6 +19,7 @@ struct KsaWeights {
   double delta = 0;            ///< joint hinge distance δ (m, > 0)
   double capsule_margin = 0;   ///< capsule hinge margin (m, >= 0)
   double lambda_velocity = 0;  ///< weight of the velocity term (0: term off)
+  double velocity_margin = -1; ///< hinge of the velocity term (velocity_similarity_loss; <= −1: plain cosines)
 };
 
 class RigidOffsetObjective {

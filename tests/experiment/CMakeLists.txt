@@ -7,3 +7,4 @@ target_compile_definitions(lf_evaluate_tests PRIVATE
   LF_GOLDEN_EVALUATOR_ARCHIVE="${CMAKE_BINARY_DIR}/golden/evaluator-tiny.pt")
 lf_add_test(lf_builtin_model_tests SOURCES builtin_model_test.cpp DEPS lf::experiment LABELS unit)
 lf_add_test(lf_builtin_guidance_tests SOURCES builtin_guidance_test.cpp DEPS lf::experiment LABELS unit)
+lf_add_test(lf_heldout_tests SOURCES heldout_test.cpp DEPS lf::experiment LABELS data)

@@ -2,7 +2,7 @@
 // (models/lf-mocap.pt, configs/generate/builtin.yaml), not that records exist: on a walking-speed
 // S-curve the leader meets the path while its feet keep planting (skating bounded by the text-only
 // value) and its skeleton stays whole, where stamping the path onto x0 (the projection settings)
-// makes it slide; on a constructed collision (leader 2 walking through person 1's place) the adapter
+// makes it slide; on a constructed collision (leader 2 sent along person 1's own path) the adapter
 // cuts the penetrating frames by half or more and leaves the leader's error as it was.
 #include <gtest/gtest.h>
 
@@ -53,17 +53,21 @@ TEST(BuiltinGuidance, TheLeaderWalksThePathInsteadOfSlidingAlongIt) {
 }
 
 TEST(BuiltinGuidance, TheAdapterSeparatesAConstructedCollision) {
-  // Leader 2 walks from 1.5 m in front of person 1 through person 1's place and on behind it.
+  // Leader 2 is sent along person 1's own root path (from the same seed's unguided sample, 10 cm to
+  // the side): the two would share one place all the way.
   test::TempDir d;
+  auto plain_cfg = builtin({});
+  const auto plain = generate(plain_cfg);
+  auto root = plain.joints[0][0].select(1, 0);  // (T, 3) person 1's root
   std::string csv = "x,z\n";
-  for (int f = 0; f < 150; ++f) csv += fmt::format("{:.4f},{:.4f}\n", 0.0, 1.5 - 3.0 * f / 149.0);
+  for (int64_t f = 0; f < root.size(0); ++f)
+    csv += fmt::format("{:.4f},{:.4f}\n", root[f][0].item<double>() + 0.1, root[f][2].item<double>());
   const auto path = d.file("through.csv");
   std::FILE* fp = std::fopen(path.c_str(), "w");
   ASSERT_NE(fp, nullptr);
   std::fputs(csv.c_str(), fp);
   std::fclose(fp);
-  const std::vector<std::string> base = {"trajectory=[" + path + "]", "guidance.pace.leader=2",
-                                         "text=one person walks towards the other, who stands still."};
+  const std::vector<std::string> base = {"trajectory=[" + path + "]", "guidance.pace.leader=2"};
   auto off = base;
   off.push_back("guidance.adapter.enabled=false");
   auto cfg_on = builtin(base), cfg_off = builtin(off);

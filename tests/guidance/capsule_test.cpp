@@ -275,6 +275,32 @@ TEST_F(PenetrationTest, RigidOffsetGradientIsAutogradsOfTheThreeLosses) {
   EXPECT_LT((hinges.grad(o.detach()) - torch::autograd::grad({l}, {o})[0]).abs().max().item<double>(), 1e-9);
   EXPECT_THROW(objective.grad(torch::zeros({2, kT - 1, 3}, torch::kFloat64)), lf::Error);
   EXPECT_THROW(lg::RigidOffsetObjective(ja, jb, frames.narrow(1, 0, 4), caps, w), lf::Error);
+  // The hinged velocity term (velocity_margin > -1) is autograd's of the hinged loss too, and only
+  // the terms above the margin count.
+  const lg::KsaWeights wm{0.25, 0.03, 0.7, 0.2};
+  lg::RigidOffsetObjective hinged(ja, jb, frames, caps, wm);
+  for (int trial = 0; trial < 3; ++trial) {
+    auto o2 = (0.05 * (trial + 1) * torch::randn({2, kT, 3}, torch::kFloat64)).requires_grad_(true);
+    auto b2 = jb + o2.unsqueeze(-2);
+    auto l2 = lg::joint_hinge_loss(ja, b2, wm.delta, frames) + lg::capsule_hinge_loss(ja, b2, caps, wm.capsule_margin, frames) +
+              wm.lambda_velocity * lg::velocity_similarity_loss(ja, b2, frames, lg::kVelocityCosEps, wm.velocity_margin);
+    auto g_auto = torch::autograd::grad({l2}, {o2})[0];
+    EXPECT_LT((hinged.grad(o2.detach()) - g_auto).abs().max().item<double>(),
+              1e-9 * std::max(1.0, g_auto.abs().max().item<double>())) << "hinged trial " << trial;
+  }
+}
+
+TEST(VelocitySimilarity, TheMarginPenalisesOnlyNearCopies) {
+  // Person b walks exactly like a (cos = 1 everywhere), against it (cos = -1), or across (cos = 0).
+  auto t = torch::arange(6, torch::kFloat64).view({6, 1, 1});
+  auto a = torch::cat({t * 0.05, torch::zeros({6, 1, 1}, torch::kFloat64), torch::zeros({6, 1, 1}, torch::kFloat64)}, -1)
+               .expand({6, 22, 3}).contiguous();                                         // (T, 22, 3) along +x
+  auto across = a.index_select(-1, torch::tensor({2, 1, 0}));                           // along +z
+  const double n = 5 * 22;
+  EXPECT_NEAR(lg::velocity_similarity_loss(a, a + 1.0, {}, 1e-15, 0.9).item<double>(), 0.1 * n, 1e-6);
+  EXPECT_EQ(lg::velocity_similarity_loss(a, -a, {}, 1e-15, 0.9).item<double>(), 0.0);  // no reward for opposing
+  EXPECT_EQ(lg::velocity_similarity_loss(a, across, {}, 1e-15, 0.9).item<double>(), 0.0);
+  EXPECT_NEAR(lg::velocity_similarity_loss(a, -a, {}, 1e-15, -1).item<double>(), -n, 1e-6);  // plain cosines
 }
 
 TEST(SegmentDistance, SegmentPairsGiveTheClosestPointsOfSegmentDistance) {

@@ -346,6 +346,19 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   EXPECT_EQ(rb.collision_frames_before, r.collision_frames_before);
   EXPECT_EQ(rb.collision_frames_after, r.collision_frames_after);
   EXPECT_NEAR(rb.loss_after, r.loss_after, 1e-4 * std::max(1.0, r.loss_after));
+  // Do no harm: whatever the optimiser does (here absurd 3 m Adam steps that throw the follower
+  // around), a sample's colliding frames never grow; if they would, its x0 is kept bit for bit.
+  for (double lr : {0.5, 3.0}) {
+    AdapterConfig wild = cfg;
+    wild.lr = lr;
+    Adapter aw(wild, 0, norm, sched.timestep_map, dc.diffusion_steps);
+    AdapterResult rw;
+    auto ow = aw.adapt(x0, &rw);
+    EXPECT_LE(rw.collision_frames_after, rw.collision_frames_before) << "lr " << lr;
+    if (rw.collision_frames_after == rw.collision_frames_before) {
+      EXPECT_TRUE(torch::equal(ow, x0)) << "lr " << lr;
+    }
+  }
 }
 
 }  // namespace
