@@ -1,0 +1,26 @@
+# What each part of the guidance does (docs/guidance.md "Ablation"): leader 1 on the four walking
+# paths x 3 seeds, the built-in model, 150 frames:
+#   lf ablate --config configs/ablate/walk_guidance_ablation.yaml --out out/ablate/walk_ablation
+# projection = lf's earlier defaults (x0 stamped onto the path at every step, edit not carried);
+# window only = the paper read literally (root replacement and x0 optimisation only in the window);
+# then the defaults with one part changed at a time.
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "projection (earlier defaults): guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final; guidance.pace.noise=fresh; guidance.adapter.frames=colliding; guidance.adapter.carry_edit=false; guidance.adapter.window=[0.7, 0.3]; guidance.adapter.num_steps=3; guidance.adapter.velocity_margin=-1"
+  - "window only (paper-literal): guidance.pace.opt_steps=window; guidance.pace.mode=root; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final"
+  - "defaults, edit not carried: guidance.pace.carry_edit=false; guidance.adapter.carry_edit=false"
+  - "defaults, root mode: guidance.pace.mode=root"
+  - "defaults, no smoothing: guidance.pace.smooth_sigma=0"
+  - "defaults, velocities on the last step only: guidance.pace.edit_velocity=final"
+  - "defaults, half strength after the window: guidance.pace.late_scale=0.5"
+  - "defaults, adapter off: guidance.adapter.enabled=false"
+  - "defaults:"
+seeds: [0, 1, 2]
+metrics: [avg_err_m, traj_err_20cm, leader_foot_skating_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
+plot_axis: trajectory
