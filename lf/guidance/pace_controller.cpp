@@ -48,7 +48,7 @@ torch::Tensor offset_delta(const torch::Tensor& offset, bool rigid) {
   torch::Tensor vel_off;                                                     // (..., T, 3)
   if (T > 1) {
     auto diff = offset.narrow(-2, 1, T - 1) - offset.narrow(-2, 0, T - 1);   // (..., T-1, 3)
-    auto last = offset.narrow(-2, 0, 1) * 0;                                 // (..., 1, 3)
+    auto last = diff.narrow(-2, T - 2, 1);                                   // (..., 1, 3) the offset keeps its last rate
     vel_off = torch::cat({diff, last}, -2);
   } else {
     vel_off = offset * 0;

@@ -30,7 +30,8 @@ std::vector<int64_t> leader_persons(const std::string& leader);
 /// The denormalised-feature change of moving a person by a per-frame offset.
 /// offset (..., T, 3) metres -> (..., T, 262): "root" puts the offset on dims 0..2 only; "rigid"
 /// adds it to all 22 joint positions and adds offset[t+1] - offset[t] to the 22 velocities of
-/// frame t (t < T-1; velocity_t = p[t+1] - p[t]). Differentiable; every other dim is 0.
+/// frame t (velocity_t = p[t+1] - p[t]); the last frame, which has no next one, keeps the rate of
+/// the one before. Differentiable; every other dim is 0.
 torch::Tensor offset_delta(const torch::Tensor& offset, bool rigid);
 
 /// The x0 optimisation's loss, Σ ((root + off − tgt) · mask)² over (B, T, 3), and its gradient

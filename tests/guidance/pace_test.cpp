@@ -57,6 +57,9 @@ TEST(OffsetDelta, RigidMovesAllJointsAndKeepsVelocitiesConsistent) {
   EXPECT_TRUE(lf::test::AllClose(p2 - pos, off.unsqueeze(1).expand({5, 22, 3}), 1e-5));
   EXPECT_TRUE(lf::test::AllClose(v2.narrow(0, 0, 4), p2.narrow(0, 1, 4) - p2.narrow(0, 0, 4), 1e-5));
   EXPECT_TRUE(torch::equal(moved.narrow(-1, 132, 130), feat.narrow(-1, 132, 130)));
+  // The last frame has no next one: its velocity changes at the rate of the frame before (a jump to
+  // "no change" there made the carried edit blow up the sequence's end on the built-in model).
+  EXPECT_TRUE(lf::test::AllClose(v2[4] - vel[4], (off[4] - off[3]).unsqueeze(0).expand({22, 3}), 1e-5));
   auto root_only = offset_delta(off, /*rigid=*/false);
   EXPECT_TRUE(torch::equal(root_only.narrow(-1, 0, 3), off));
   EXPECT_EQ(root_only.narrow(-1, 3, kFeatDim - 3).abs().sum().item<double>(), 0.0);
