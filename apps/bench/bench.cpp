@@ -2,13 +2,17 @@
 //   lf_bench [--model configs/model/intergen.yaml] [--frames 210] [--batch 1] [--iters 3]
 //            [--threads 2] [--device cpu|cuda] [--sample-steps 0] [--warmup 1]
 //            [--guidance 0|1] [--mean global_mean.npy] [--std global_std.npy]
+//            [--checkpoint F] [--trajectory F]
 // One denoiser call is timed at batch 2*B (the doubled classifier-free-guidance batch), the text
 // encoder at batch B, and optionally a whole DDIM sample of --sample-steps steps. With
 // --guidance 1 the same sample (same noise) is run again with the default Leader–Follower
 // guidance (Pace Controller + adapter, leader 1 on a 1 m circle) twice: once with a synchronising
 // timer around each term (pace_s, adapter_s, guided_timed_sample_s), once without
-// (guided_sample_s, the time a user sees). Weights are random (speed does not depend on them). Prints one JSON object
-// (docs/benchmarks.md).
+// (guided_sample_s, the time a user sees). Weights are random (speed does not depend on them) unless
+// --checkpoint names an archive of the --model's sizes (e.g. the built-in model, whose embedded
+// statistics then replace --mean/--std): the guidance's cost depends on what it finds (collisions to
+// resolve), and random weights give garbage motion. --trajectory replaces the 1 m circle. Prints one
+// JSON object (docs/benchmarks.md).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -36,6 +40,7 @@ struct Flags {
   std::string device = "cpu";
   std::string mean = "../shared/data/stats/interhuman_262/global_mean.npy";
   std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
+  std::string checkpoint, trajectory;
 };
 
 int64_t to_int(const std::string& flag, const std::string& v) {
@@ -63,8 +68,11 @@ Flags parse(int argc, char** argv) {
     else if (k == "guidance") f.guidance = to_int(k, v);
     else if (k == "mean") f.mean = v;
     else if (k == "std") f.std = v;
+    else if (k == "checkpoint") f.checkpoint = v;
+    else if (k == "trajectory") f.trajectory = v;
     else throw lf::Error("lf_bench: unknown flag --" + k +
-                         " (known: model frames batch iters threads device sample-steps warmup guidance mean std)");
+                         " (known: model frames batch iters threads device sample-steps warmup guidance mean std "
+                         "checkpoint trajectory)");
   }
   return f;
 }
@@ -105,7 +113,7 @@ int main(int argc, char** argv) {
     torch::Device dev = lf::parse_device(f.device, "--device");
     lf::model::ModelConfig mc;
     lf::io::load_config(f.model, mc);
-    lf::experiment::InterGenPipeline pipe(mc, "", dev);
+    lf::experiment::InterGenPipeline pipe(mc, f.checkpoint, dev);
     auto gen = lf::make_generator(0);
     const int64_t B = f.batch, F = 2 * mc.input_dim;
     std::vector<double> den, txt;
@@ -114,8 +122,10 @@ int main(int argc, char** argv) {
       auto x = lf::randn({2 * B, f.frames, F}, gen, dev);
       auto t = torch::full({2 * B}, 500, torch::TensorOptions().dtype(torch::kInt64).device(dev));
       auto cond = lf::randn({2 * B, mc.clip_width}, gen, dev);
-      auto tokens = torch::randint(1, 49000, {B, mc.clip_context_length}, gen, torch::kInt64).to(dev);
-      tokens.select(1, 10).fill_(49407);
+      // Random ids of the model's table, the end-of-text id (the largest) at position 10.
+      const int64_t vocab = mc.clip_vocab_size;
+      auto tokens = torch::randint(1, vocab - 1, {B, mc.clip_context_length}, gen, torch::kInt64).to(dev);
+      tokens.select(1, 10).fill_(vocab - 1);
       for (int64_t i = 0; i < f.warmup + f.iters; ++i) {
         lf::Timer tm;
         auto out = pipe.net()->denoise(x, t, cond);
@@ -132,6 +142,7 @@ int main(int argc, char** argv) {
     j.set("device", dev.str());
     j.set("threads", static_cast<int64_t>(torch::get_num_threads()));
     j.set("model", f.model);
+    j.set("checkpoint", f.checkpoint.empty() ? std::string("(random weights)") : f.checkpoint);
     j.set("frames", f.frames);
     j.set("cfg_batch", 2 * B);
     j.set("denoiser_call_s", median(den));
@@ -150,9 +161,12 @@ int main(int argc, char** argv) {
       j.set("sample_steps", f.sample_steps);
       j.set("sample_s", plain);
       if (f.guidance) {
-        auto norm = lf::motion::Normalizer::from_files(f.mean, f.std);
+        auto norm = pipe.has_embedded_stats() ? pipe.embedded_normalizer()
+                                              : lf::motion::Normalizer::from_files(f.mean, f.std);
         lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
-        std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), lf::guidance::circle(1.0, f.frames));
+        const auto path = f.trajectory.empty() ? lf::guidance::circle(1.0, f.frames)
+                                               : lf::guidance::read_trajectory(f.trajectory, f.frames);
+        std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), path);
         auto sched = lf::diffusion::sampling_schedule(dc);
         auto make_chain = [&] {
           return lf::guidance::GuidanceChain(gc, trajs, B, norm, sched.timestep_map, dc.diffusion_steps, 1);
