@@ -102,7 +102,7 @@ TEST(Tar, MembersOfAHandMadeArchiveAndItsErrors) {
   msg = expect_error([&] { lf::io::read_tar(tar.substr(0, 512 * 4), "cut.tar"); });
   EXPECT_NE(msg.find("cut.tar: tar member 2"), std::string::npos) << msg;
   EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
-  msg = expect_error([&] { lf::io::read_tar(tar.substr(0, 512 * 5), "noend.tar"); });  // whole members, no end marker
+  msg = expect_error([&] { lf::io::read_tar(tar.substr(0, 512 * 6), "noend.tar"); });  // whole members, no end marker
   EXPECT_NE(msg.find("end-of-archive"), std::string::npos) << msg;
 }
 
