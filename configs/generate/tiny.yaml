@@ -16,3 +16,16 @@ diffusion:
 text: Two people are dancing together.
 length: 210
 seed: 0
+# Random weights are not a motion model: the carried, smoothed, velocity-editing guidance that keeps a
+# trained model's leader walking (docs/guidance.md) feeds its edits back through a network whose output
+# does not depend sensibly on its input, and the sample diverges (circle, seed 3, length 60: leader
+# error 6e8 m). The tiny model is guided with the projection settings (lf's earlier defaults, no skeleton or floor
+# term), which are stable on any network.
+guidance:
+  pace:
+    carry_edit: false
+    smooth_sigma: 0
+    edit_velocity: final
+    noise: fresh
+    bone_weight: 0
+    floor_weight: 0
