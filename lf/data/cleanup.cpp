@@ -21,18 +21,6 @@ void check_joints22(const torch::Tensor& j, const char* what) {
 
 }  // namespace
 
-torch::Tensor tree_bone_lengths(const torch::Tensor& joints) {
-  check_joints22(joints, "tree_bone_lengths");
-  std::vector<int64_t> child, parent;
-  for (int j = 1; j < motion::kNumJoints; ++j) {
-    child.push_back(j);
-    parent.push_back(motion::kParents[static_cast<size_t>(j)]);
-  }
-  auto c = joints.index_select(-2, torch::tensor(child, torch::kLong));
-  auto p = joints.index_select(-2, torch::tensor(parent, torch::kLong));
-  return (c - p).pow(2).sum(-1).sqrt();                                         // (..., 21)
-}
-
 torch::Tensor median_bone_lengths(const torch::Tensor& joints) {
   check_joints22(joints, "median_bone_lengths");
   LF_CHECK(joints.dim() == 3 && joints.size(0) >= 1, "median_bone_lengths: expected (T, 22, 3), got {}",
@@ -44,25 +32,6 @@ torch::Tensor median_bone_lengths(const torch::Tensor& joints) {
     sym[j - 1] = 0.5 * (med[j - 1] + med[m - 1]);
   }
   return sym;
-}
-
-torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor& lengths) {
-  check_joints22(joints, "fix_bone_lengths");
-  LF_CHECK(joints.dim() == 3, "fix_bone_lengths: expected (T, 22, 3), got {}", shape_of(joints));
-  LF_CHECK(lengths.dim() == 1 && lengths.size(0) == motion::kNumJoints - 1,
-           "fix_bone_lengths: got lengths of shape {}, expected (21)", shape_of(lengths));
-  auto src = joints.to(torch::kFloat64);
-  auto len = lengths.to(torch::kFloat64);
-  std::vector<torch::Tensor> out(static_cast<size_t>(motion::kNumJoints));
-  out[0] = src.select(1, 0);                                                     // (T, 3)
-  for (int j = 1; j < motion::kNumJoints; ++j) {                                // parents precede children
-    const int p = motion::kParents[static_cast<size_t>(j)];
-    auto d = src.select(1, j) - src.select(1, p);                                // (T, 3)
-    auto n = d.norm(2, -1, true);                                                // (T, 1)
-    auto unit = torch::where(n > kTiny, d / n.clamp_min(kTiny), torch::zeros_like(d));
-    out[static_cast<size_t>(j)] = out[static_cast<size_t>(p)] + unit * len[j - 1];
-  }
-  return torch::stack(out, 1).to(joints.scalar_type());                          // (T, 22, 3)
 }
 
 FloorPlane fit_floor_plane(const torch::Tensor& points, int passes) {

@@ -9,19 +9,17 @@
 
 #include <array>
 
+#include "lf/motion/bone_lengths.h"
+
 namespace lf::data {
 
-/// Bone lengths along lf::motion::kParents: joints (..., 22, 3) -> (..., 21), entry j-1 = |p_j − p_parent(j)|.
-torch::Tensor tree_bone_lengths(const torch::Tensor& joints);
+using motion::fix_bone_lengths;   // lf/motion/bone_lengths.h
+using motion::tree_bone_lengths;
 
 /// Median over frames of every tree bone, left/right pairs averaged (a symmetric skeleton):
 /// joints (T, 22, 3) -> (21).
 torch::Tensor median_bone_lengths(const torch::Tensor& joints);
 
-/// Keeps every bone's direction per frame and gives it length `lengths` (21), rebuilding the
-/// joints from the pelvis outwards: p'_0 = p_0, p'_j = p'_parent + L_j · unit(p_j − p_parent).
-/// joints (T, 22, 3) -> (T, 22, 3). A zero-length bone keeps its parent's position.
-torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor& lengths);
 
 /// A floor plane y = a·x + b·z + c (camera frame, y up).
 struct FloorPlane {

@@ -1,3 +1,3 @@
 lf_add_library(motion
-  SOURCES capsule.cpp features.cpp normalizer.cpp preprocess.cpp rotation.cpp skeleton.cpp temporal.cpp
+  SOURCES bone_lengths.cpp capsule.cpp features.cpp normalizer.cpp preprocess.cpp rotation.cpp skeleton.cpp temporal.cpp
   DEPS lf::core lf::io)
