@@ -69,6 +69,13 @@ double foot_skating_ratio(const torch::Tensor& joints, double fps) {
   return static_cast<double>(either.sum().item<int64_t>()) / static_cast<double>(T - 1);
 }
 
+double foot_contact_ratio(const torch::Tensor& joints) {
+  check_motion(joints, "foot_contact_ratio", 1);
+  auto j = joints.detach().to(torch::kCPU, torch::kFloat64);
+  auto y = j.index_select(1, torch::tensor({kSkateLeftFoot, kSkateRightFoot}, torch::kLong)).select(2, 1);  // (T, 2)
+  return (y < kSkateHeightM).any(-1).to(torch::kFloat64).mean().item<double>();
+}
+
 double bone_length_std(const torch::Tensor& joints) {
   check_motion(joints, "bone_length_std", 1);
   auto j = joints.detach().to(torch::kCPU, torch::kFloat64);

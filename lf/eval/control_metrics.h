@@ -45,6 +45,11 @@ constexpr double kDefaultFps = 30.0;       ///< InterHuman / lf; OmniControl (Hu
 /// padded length (196 − 1); we divide by the valid length T − 1. Needs T >= 2.
 double foot_skating_ratio(const torch::Tensor& joints, double fps = kDefaultFps);
 
+/// Fraction of frames in which either foot joint is in contact by foot_skating_ratio's test
+/// (y < 0.05 m): a body that floats above the floor has no contacts and so cannot skate; this is the
+/// share of frames the skating ratio can see. joints (T, 22, 3), T >= 1.
+double foot_contact_ratio(const torch::Tensor& joints);
+
 /// Mean over the 21 bones of lf::motion::bones() of the population std (ddof 0) over frames of the
 /// bone length, metres. joints (T, 22, 3), T >= 1.
 double bone_length_std(const torch::Tensor& joints);
