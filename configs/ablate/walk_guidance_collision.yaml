@@ -13,5 +13,5 @@ variants:
   - "adapter off: guidance.adapter.enabled=false"
   - "adapter on (defaults):"
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-metrics: [avg_err_m, leader_foot_skating_ratio, follower_foot_skating_ratio, follower_bone_length_std_m, penetration_frames, penetration_ratio, max_penetration_m, sample_s]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, follower_foot_skating_ratio, follower_foot_contact_ratio, follower_bone_length_std_m, penetration_frames, penetration_ratio, max_penetration_m, sample_s]
 plot_axis: trajectory

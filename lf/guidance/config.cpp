@@ -76,6 +76,16 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"also move x_t by sqrt(abar) times the x0 edit, so that the DDIM update keeps the network's noise "
            "estimate and the edit carries into x_(t-1); false: the update re-derives the noise from the edited x0, "
            "which cancels most of an edit at low noise (only the last step's edit then survives in full)"});
+  v.field("bone_weight", bone_weight,
+          {"skeleton term: at every optimised step k >= body_min_step, move the leader's joints this fraction of the "
+           "way to its own median bone lengths (directions kept, from the pelvis out; 0 = off)", lf::Range{0, 1}});
+  v.field("floor_weight", floor_weight,
+          {"floor term: at every optimised step k >= body_min_step, move the leader vertically this fraction of the way "
+           "to its lowest foot joint on y = 0 (smoothed over frames by smooth_sigma; 0 = off)", lf::Range{0, 1}});
+  v.field("body_min_step", body_min_step,
+          {"skeleton and floor terms: the steps k below this are left to the network (its bones and feet are then "
+           "its own, not stamped)",
+           lf::Range{0, static_cast<double>(kMaxStepIndex)}});
 }
 
 void PaceControllerConfig::validate() const {

@@ -6,6 +6,7 @@
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
+#include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
 #include "lf/motion/temporal.h"
@@ -131,6 +132,36 @@ torch::Tensor pace_loss_grad(const torch::Tensor& root, const torch::Tensor& off
   return 2 * ((root + off - tgt) * mask) * mask;
 }
 
+torch::Tensor PaceController::skeleton_delta(const torch::Tensor& feat) const {
+  // The leader's own bones (median over frames): the root is steered, the limbs keep their lengths.
+  // Positions only: the per-frame corrections fed through the velocity channels (std ~1 cm/frame)
+  // made the update diverge on the built-in model (bone-length std 24 cm; docs/guidance.md).
+  const auto sz = feat.sizes().vec();
+  auto pos = feat.narrow(-1, lf::motion::kPos.begin, lf::motion::kPos.size())
+                 .reshape({sz[0], sz[1], kJoints, kCoords});                      // (B, T, 22, 3)
+  auto ref = std::get<0>(lf::motion::tree_bone_lengths(pos).median(1, /*keepdim=*/true));  // (B, 1, 21)
+  auto d = (lf::motion::fix_bone_lengths(pos, ref) - pos) * cfg_.bone_weight;      // (B, T, 22, 3)
+  auto dpos = d.reshape({sz[0], sz[1], kJoints * kCoords});                       // (B, T, 66)
+  return torch::cat({dpos, torch::zeros({sz[0], sz[1], kFeatDim - dpos.size(-1)}, feat.options())}, -1);
+}
+
+torch::Tensor PaceController::floor_delta(const torch::Tensor& feat) const {
+  // A vertical offset per frame (smoothed like the path offset) that brings the lowest foot joint to
+  // the floor, y = 0: a walking body has a foot on the ground in every frame.
+  const auto sz = feat.sizes().vec();
+  auto pos = feat.narrow(-1, lf::motion::kPos.begin, lf::motion::kPos.size())
+                 .reshape({sz[0], sz[1], kJoints, kCoords});                      // (B, T, 22, 3)
+  auto feet = torch::tensor({lf::motion::kFootLeft[0], lf::motion::kFootLeft[1], lf::motion::kFootRight[0],
+                             lf::motion::kFootRight[1]}, torch::kLong).to(feat.device());
+  auto lowest = std::get<0>(pos.index_select(2, feet).select(-1, 1).min(-1));    // (B, T)
+  auto dy = lf::motion::gaussian_filter(-lowest * cfg_.floor_weight, cfg_.smooth_sigma, 1);  // (B, T)
+  auto off = torch::stack({torch::zeros_like(dy), dy, torch::zeros_like(dy)}, -1);  // (B, T, 3)
+  auto delta = offset_delta(off, /*rigid=*/true);                                // (B, T, 262)
+  if (cfg_.edit_velocity == "final" && !final_step_)
+    delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
+  return delta;
+}
+
 void PaceController::before_model(lf::diffusion::StepState& s) {
   if (!in_window(s.k)) return;
   LF_CHECK(s.x_t.dim() == 3 && s.x_t.size(2) == kPersons * kFeatDim && s.x_t.size(0) == targets_.points.size(0) &&
@@ -224,6 +255,11 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
     if (rigid_ && cfg_.edit_velocity == "final" && s.k != 0)
       delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
     xl.add_(delta / std_all);
+    final_step_ = s.k == 0;
+    if (s.k >= cfg_.body_min_step) {
+      if (cfg_.bone_weight > 0) xl.add_(skeleton_delta(norm.denormalize(xl)) / std_all);
+      if (cfg_.floor_weight > 0) xl.add_(floor_delta(norm.denormalize(xl)) / std_all);
+    }
   }
   if (cfg_.carry_edit) s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);  // keep the network's noise estimate
   s.x0 = x0;

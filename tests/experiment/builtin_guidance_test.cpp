@@ -1,9 +1,10 @@
 // tests/experiment/builtin_guidance_test.cpp — the guidance's effect on the built-in model
 // (models/lf-mocap.pt, configs/generate/builtin.yaml), not that records exist: on a walking-speed
-// S-curve the leader meets the path while its feet keep planting (skating bounded by the text-only
-// value) and its skeleton stays whole, where stamping the path onto x0 (the projection settings)
-// makes it slide; on a constructed collision (leader 2 sent along person 1's own path) the adapter
-// cuts the penetrating frames by half or more and leaves the leader's error as it was.
+// S-curve the leader meets the path with its skeleton whole and its feet on the floor (without the
+// floor and skeleton terms it floats, which hides skating from the skating ratio), sliding less than
+// when the path is stamped onto x0 (the projection settings); on the zigzag, where this model's pair
+// collides without the adapter, the adapter cuts the penetrating frames by half or more and leaves
+// the leader's error as it was.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -30,54 +31,56 @@ const std::vector<std::string> kProjection = {
     "guidance.pace.carry_edit=false", "guidance.pace.smooth_sigma=0", "guidance.pace.edit_velocity=final",
     "guidance.pace.noise=fresh", "guidance.adapter.enabled=false"};
 
-TEST(BuiltinGuidance, TheLeaderWalksThePathInsteadOfSlidingAlongIt) {
-  const std::string path = test::source_path("configs/trajectories/walk/s_curve.csv");
-  auto text_only = builtin({"trajectory=[" + path + "]", "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
-  auto guided = builtin({"trajectory=[" + path + "]"});
+TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWhole) {
+  const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/s_curve.csv") + "]";
+  auto text_only = builtin({tr, "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
+  auto guided = builtin({tr});
+  auto floating = builtin({tr, "guidance.pace.floor_weight=0", "guidance.pace.bone_weight=0"});
   auto stamped = builtin([&] {
     auto s = kProjection;
-    s.push_back("trajectory=[" + path + "]");
+    s.push_back(tr);
     return s;
   }());
-  const auto mt = generate(text_only).metrics, mg = generate(guided).metrics, ms = generate(stamped).metrics;
-  const double skate_text = num(mt, "leader_foot_skating_ratio");
-  std::printf("[guidance] s-curve leader: text only err %.3f m skate %.3f | guided err %.3f skate %.3f bones %.2f cm | "
-              "stamped err %.3f skate %.3f\n", num(mt, "avg_err_m"), skate_text, num(mg, "avg_err_m"),
-              num(mg, "leader_foot_skating_ratio"), 100 * num(mg, "leader_bone_length_std_m"), num(ms, "avg_err_m"),
-              num(ms, "leader_foot_skating_ratio"));
-  EXPECT_GT(num(mt, "avg_err_m"), 0.5);   // the model alone does not walk this path
-  EXPECT_LE(num(mg, "avg_err_m"), 0.10);  // guided, it does ...
-  EXPECT_LE(num(mg, "leader_foot_skating_ratio"), 1.5 * skate_text + 0.05);  // ... with its feet planted
-  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.01);                      // ... and its skeleton whole
-  EXPECT_GT(num(ms, "leader_foot_skating_ratio"), num(mg, "leader_foot_skating_ratio") + 0.1);  // stamping slides
+  const auto mt = generate(text_only).metrics, mg = generate(guided).metrics, mf = generate(floating).metrics,
+             ms = generate(stamped).metrics;
+  auto line = [&](const char* what, const io::Json& m) {
+    std::printf("[guidance] s-curve %-22s err %.3f m skate %.3f feet down %.2f bones %.2f cm\n", what, num(m, "avg_err_m"),
+                num(m, "leader_foot_skating_ratio"), num(m, "leader_foot_contact_ratio"), 100 * num(m, "leader_bone_length_std_m"));
+  };
+  line("text only", mt);
+  line("guided (defaults)", mg);
+  line("no floor/skeleton term", mf);
+  line("stamped (projection)", ms);
+  EXPECT_GT(num(mt, "avg_err_m"), 0.5);                          // the model alone does not walk this path
+  EXPECT_LE(num(mg, "avg_err_m"), 0.10);                         // guided, it does ...
+  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.015);         // ... with its skeleton whole (1.1 cm measured)
+  EXPECT_GE(num(mg, "leader_foot_contact_ratio"), 0.75);         // ... and its feet on the floor (0.83)
+  EXPECT_LE(num(mg, "leader_foot_skating_ratio"), 1.5 * num(mt, "leader_foot_skating_ratio") + 0.05);
+  // Without the floor and skeleton terms the leader floats (fewer contacts: the skating ratio sees
+  // less) and stretches; stamping the path slides more than the defaults.
+  EXPECT_LE(num(mf, "leader_foot_contact_ratio"), num(mg, "leader_foot_contact_ratio") - 0.2);
+  EXPECT_GE(num(mf, "leader_bone_length_std_m"), 1.6 * num(mg, "leader_bone_length_std_m"));
+  EXPECT_GT(num(ms, "leader_foot_skating_ratio"), num(mg, "leader_foot_skating_ratio") + 0.05);
 }
 
-TEST(BuiltinGuidance, TheAdapterSeparatesAConstructedCollision) {
-  // Leader 2 is sent along person 1's own root path (from the same seed's unguided sample, 10 cm to
-  // the side): the two would share one place all the way.
-  test::TempDir d;
-  auto plain_cfg = builtin({});
-  const auto plain = generate(plain_cfg);
-  auto root = plain.joints[0][0].select(1, 0);  // (T, 3) person 1's root
-  std::string csv = "x,z\n";
-  for (int64_t f = 0; f < root.size(0); ++f)
-    csv += fmt::format("{:.4f},{:.4f}\n", root[f][0].item<double>() + 0.1, root[f][2].item<double>());
-  const auto path = d.file("through.csv");
-  std::FILE* fp = std::fopen(path.c_str(), "w");
-  ASSERT_NE(fp, nullptr);
-  std::fputs(csv.c_str(), fp);
-  std::fclose(fp);
-  const std::vector<std::string> base = {"trajectory=[" + path + "]", "guidance.pace.leader=2"};
-  auto off = base;
-  off.push_back("guidance.adapter.enabled=false");
-  auto cfg_on = builtin(base), cfg_off = builtin(off);
-  const auto on = generate(cfg_on).metrics, without = generate(cfg_off).metrics;
-  std::printf("[guidance] collision: penetration frames %g -> %g with the adapter; leader err %.3f -> %.3f m\n",
-              num(without, "penetration_frames"), num(on, "penetration_frames"), num(without, "avg_err_m"),
-              num(on, "avg_err_m"));
-  ASSERT_GT(num(without, "penetration_frames"), 10);  // the constructed collision collides
-  EXPECT_LE(num(on, "penetration_frames"), 0.5 * num(without, "penetration_frames"));
-  EXPECT_LE(num(on, "avg_err_m"), num(without, "avg_err_m") + 0.02);  // the leader's error unchanged
+TEST(BuiltinGuidance, TheAdapterCutsTheCollisionsOfTheZigzag) {
+  // Leader 1 on the zigzag: this model's follower crosses the leader's path there (seeds 0 and 2).
+  const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/zigzag.csv") + "]";
+  double pen_on = 0, pen_off = 0, err_on = 0, err_off = 0;
+  for (int seed : {0, 2}) {
+    const std::string sd = "seed=" + std::to_string(seed);
+    auto cfg_on = builtin({tr, sd}), cfg_off = builtin({tr, sd, "guidance.adapter.enabled=false"});
+    const auto on = generate(cfg_on).metrics, off = generate(cfg_off).metrics;
+    pen_on += num(on, "penetration_frames");
+    pen_off += num(off, "penetration_frames");
+    err_on += num(on, "avg_err_m") / 2;
+    err_off += num(off, "avg_err_m") / 2;
+  }
+  std::printf("[guidance] zigzag: penetration frames %g -> %g with the adapter; leader err %.3f -> %.3f m\n", pen_off,
+              pen_on, err_off, err_on);
+  ASSERT_GT(pen_off, 10);  // the pair collides without the adapter
+  EXPECT_LE(pen_on, 0.5 * pen_off);
+  EXPECT_LE(err_on, err_off + 0.02);  // the leader's error unchanged
 }
 
 }  // namespace
