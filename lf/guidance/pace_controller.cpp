@@ -1,7 +1,6 @@
 #include "lf/guidance/pace_controller.h"
 
 #include <cmath>
-#include <memory>
 #include <utility>
 
 #include "lf/core/error.h"
@@ -227,19 +226,20 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
     auto tgt = points_d_.select(1, p);
     auto mf = mask_d_.select(1, p).to(torch::kFloat32);
     torch::Tensor off_final;
-    {
+    if (cfg_.optimizer == "sgd") {
+      // SGD on the quadratic loss in closed form: each iteration scales the residual (root + off -
+      // target) of a constrained coordinate by (1 - 2 lr), so n iterations from off = 0 give
+      // off = -(1 - (1 - 2 lr)^n) (root - target) there and 0 elsewhere (the loop's result, no loop).
+      const double keep = std::pow(1.0 - 2.0 * cfg_.opt_lr, static_cast<double>(cfg_.opt_iters));
+      off_final = (tgt - root) * mf * (1.0 - keep);                                // (B, T, 3)
+    } else {
       // The loss is quadratic: its gradient is fed to the optimiser directly, no graph per iteration.
       torch::NoGradGuard no_grad;
       auto off = torch::zeros_like(root).requires_grad_(true);                   // (B, T, 3) metres
-      std::unique_ptr<torch::optim::Optimizer> opt;
-      if (cfg_.optimizer == "sgd") {
-        opt = std::make_unique<torch::optim::SGD>(std::vector<torch::Tensor>{off}, torch::optim::SGDOptions(cfg_.opt_lr));
-      } else {
-        opt = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{off}, torch::optim::AdamOptions(cfg_.opt_lr));
-      }
+      torch::optim::Adam opt(std::vector<torch::Tensor>{off}, torch::optim::AdamOptions(cfg_.opt_lr));
       for (int64_t i = 0; i < cfg_.opt_iters; ++i) {
         off.mutable_grad() = pace_loss_grad(root, off, tgt, mf);
-        opt->step();
+        opt.step();
       }
       off_final = off.detach();
     }
