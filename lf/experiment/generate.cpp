@@ -23,6 +23,8 @@ namespace fs = std::filesystem;
 
 namespace lf::experiment {
 
+constexpr double kDivergedM = 1000;  ///< a joint this far from the origin means the sample diverged
+
 void AssetsConfig::visit_fields(FieldVisitor& v) {
   v.field("checkpoint", checkpoint, {"converted InterGen weights (scripts/convert_intergen.py output)"});
   v.field("vocab", vocab, {"CLIP BPE vocabulary bpe_simple_vocab_16e6.txt.gz"});
@@ -168,6 +170,13 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   r.motion_normalised = res.x0.to(torch::kCPU);                                                // (N, T, 524)
   r.motion = norm_->denormalize(r.motion_normalised.view({n, length, 2, motion::kFeatDim}));  // (N, T, 2, 262)
   r.joints = motion::positions(r.motion).permute({0, 2, 1, 3, 4}).contiguous();              // (N, 2, T, 22, 3)
+  if (!torch::isfinite(r.joints).all().item<bool>() || r.joints.abs().max().item<double>() > kDivergedM)
+    r.notes.push_back(fmt::format(
+        "the sample diverged (joint coordinates non-finite or beyond {} m){}", kDivergedM,
+        chain ? ": the guidance's edits fed back through the network; per-frame offsets in the velocity channels do "
+                "this (guidance.pace.smooth_sigma 0, or a random-weight model) - try smooth_sigma > 0 or "
+                "edit_velocity: final"
+              : ""));
   if (chain) r.guidance_steps = chain->stats();
   r.metrics = generation_metrics(r.joints, r.targets, cfg_.guidance.adapter.capsules);
   if (chain) r.metrics.set("guidance", guidance_stats_json(r.guidance_steps));

@@ -180,6 +180,25 @@ TEST(Cli, GenerateWithATrajectoryGuidesTheLeaderAndReportsMetrics) {
   EXPECT_TRUE(fs::exists(tmp.file("both/trajectory_1.csv")) && fs::exists(tmp.file("both/trajectory_2.csv")));
 }
 
+TEST(Cli, ADivergedSampleIsSaidNotSilent) {
+  // The trained-model defaults on the random-weight tiny model diverge (docs/guidance.md "Stability on
+  // random weights"): the run completes, and says so on stderr and in report.json's notes.
+  lf::test::TempDir tmp;
+  RunResult r = run(tiny_generate("--trajectory " + source_path("configs/trajectories/circle_r1.csv") +
+                                      " --leader 2 --set guidance.pace.carry_edit=true --set guidance.pace.smooth_sigma=5"
+                                      " --set guidance.pace.edit_velocity=every --set guidance.pace.noise=shift",
+                                  tmp.file("div")));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("note: the sample diverged"), std::string::npos) << r.out;
+  auto rep = lf::io::read_json(tmp.file("div/report.json"));
+  EXPECT_NE(rep.at("notes").dump().find("diverged"), std::string::npos);
+  // The same run with tiny.yaml's projection settings has no such note.
+  RunResult ok = run(tiny_generate("--trajectory " + source_path("configs/trajectories/circle_r1.csv") + " --leader 2",
+                                   tmp.file("ok")));
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  EXPECT_EQ(ok.out.find("diverged"), std::string::npos) << ok.out;
+}
+
 TEST(Cli, BadTrajectoryInputsAreOneClearError) {
   lf::test::TempDir tmp;
   const std::string out = tmp.file("never"), circle = source_path("configs/trajectories/circle_r1.csv");
