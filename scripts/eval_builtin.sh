@@ -3,7 +3,7 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 45 min on a 2-core CPU; results under out/eval_builtin/.
+# About 20 min on a 2-core CPU (heldout 5, the four ablations 4 + 3 + 3 + 6); results under out/eval_builtin/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF=./build/apps/lf/lf
