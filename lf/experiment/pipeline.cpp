@@ -60,10 +60,13 @@ InterGenPipeline::InterGenPipeline(const model::ModelConfig& cfg, const std::str
     std::string meta_text = io::load_tensor_archive_meta(checkpoint);
     io::Json meta;
     if (!meta_text.empty() && meta_text.front() == '{') {
+      // lf writes JSON meta; one that starts like JSON and does not parse is damaged, not "no embedded
+      // assets" (that would silently read other vocabulary / statistics files instead).
       try {
         meta = io::parse_json(meta_text, checkpoint);
-      } catch (const Error&) {
-        meta = io::Json();  // not lf's JSON meta: an archive without embedded assets
+      } catch (const Error& e) {
+        throw Error(fmt::format("{}: the archive's metadata is not valid JSON (a damaged or hand-edited archive; "
+                                "re-download or re-convert it): {}", checkpoint, e.what()));
       }
     }
     if (meta.is_object() && meta.contains(train::kMetaTextVocab)) {
@@ -125,7 +128,16 @@ diffusion::SampleResult InterGenPipeline::sample(const torch::Tensor& cond, cons
                                                  diffusion::SampleOptions opt, torch::Generator* gen) {
   LF_CHECK_SHAPE(x_T, {cond.size(0), -1, 2 * net_->config().input_dim}, "initial noise x_T");
   auto schedule = diffusion::sampling_schedule(dcfg);
-  auto base = diffusion::sample_options(dcfg);
+  // diffusion.strategy decides the method and eta; a caller's different choice in opt is an error,
+  // not silently replaced (SampleOptions' own defaults mean "not chosen").
+  const auto base = diffusion::sample_options(dcfg);
+  const diffusion::SampleOptions unset;
+  LF_CHECK(opt.method == unset.method || opt.method == base.method,
+           "sample: SampleOptions.method \"{}\" conflicts with diffusion.strategy \"{}\" (method {}); set the strategy",
+           opt.method, dcfg.strategy, base.method);
+  LF_CHECK(opt.eta == unset.eta || opt.eta == base.eta,
+           "sample: SampleOptions.eta {} conflicts with diffusion.strategy \"{}\" (eta {}); set the strategy", opt.eta,
+           dcfg.strategy, base.eta);
   opt.method = base.method;
   opt.eta = base.eta;
   return diffusion::sample(schedule, cfg_denoiser(cond, dcfg.cfg_weight), x_T.to(device_), opt, gen);

@@ -6,6 +6,9 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/diffusion/config.h"
+#include "lf/diffusion/sampler.h"
 #include "lf/experiment/generate.h"
 #include "lf/experiment/pipeline.h"
 #include "lf/io/checkpoint.h"
@@ -126,6 +129,49 @@ TEST(BuiltinModel, ArchiveWithoutEmbeddedAssetsStillNeedsTheBpeFile) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/bpe_simple_vocab_16e6.txt.gz"), std::string::npos) << e.what();
   }
+}
+
+TEST(BuiltinModel, DamagedJsonMetadataIsAnErrorNotAnArchiveWithoutAssets) {
+  test::TempDir dir;
+  torch::manual_seed(3);
+  model::InterGen net(small_model());
+  const std::string path = dir.file("damaged_meta.pt");
+  io::save_tensor_archive(path, io::module_state(*net), "{\"format\": \"lf-train-checkpoint\", \"text_vocab\": {");
+  try {
+    InterGenPipeline pipe(small_model(), path, torch::kCPU);
+    FAIL() << "expected an error for the damaged metadata";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find("metadata is not valid JSON"), std::string::npos) << msg;
+  }
+  // Metadata that is not JSON at all (another tool's archive) still means "no embedded assets".
+  const std::string other = dir.file("other_meta.pt");
+  io::save_tensor_archive(other, io::module_state(*net), "converted by some script");
+  InterGenPipeline pipe(small_model(), other, torch::kCPU);
+  EXPECT_FALSE(pipe.has_embedded_vocab());
+}
+
+TEST(BuiltinModel, SampleOptionsThatContradictTheStrategyAreAnError) {
+  InterGenPipeline pipe(small_model(), "", torch::kCPU);
+  diffusion::DiffusionConfig dc;
+  dc.strategy = "ddim4";
+  auto cond = torch::zeros({1, small_model().clip_width});
+  auto x_T = torch::zeros({1, 8, 2 * motion::kFeatDim});
+  auto gen = make_generator(1);
+  diffusion::SampleOptions opt;
+  EXPECT_EQ(pipe.sample(cond, x_T, dc, opt, &gen).steps_run, 4);  // defaults: the strategy decides
+  opt.method = "ddpm";
+  try {
+    pipe.sample(cond, x_T, dc, opt, &gen);
+    FAIL() << "expected an error for method ddpm under ddim4";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("SampleOptions.method \"ddpm\" conflicts with diffusion.strategy \"ddim4\""),
+              std::string::npos) << e.what();
+  }
+  opt.method = "ddim";
+  opt.eta = 0.5;
+  EXPECT_THROW(pipe.sample(cond, x_T, dc, opt, &gen), Error);
 }
 
 TEST(BuiltinModel, VocabularyOfAnotherTableSizeIsRejected) {
