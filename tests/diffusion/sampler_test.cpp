@@ -40,6 +40,7 @@ struct ScriptedModel {
 };
 
 TEST(Sampler, GoldenDdimLoopReplayIsSelfConsistent) {
+  LF_REQUIRE_SHARED();
   Schedule s = ddim50();
   auto steps = golden("ddim_x0_steps.npy");  // (50, 12, 524)
   auto xT = golden("ddim_xT.npy");           // (2, 12, 524)

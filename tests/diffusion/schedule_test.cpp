@@ -35,6 +35,7 @@ void expect_spec_error(int64_t n, const std::string& spec) {
 }
 
 TEST(Schedule, CosineBetasMatchUpstreamFloat64) {
+  LF_REQUIRE_SHARED();
   auto betas = ld::cosine_betas(1000);
   auto ref = golden("schedule_betas.npy");
   ASSERT_EQ(betas.scalar_type(), torch::kFloat64);
@@ -50,6 +51,7 @@ TEST(Schedule, CosineBetasMatchUpstreamFloat64) {
 }
 
 TEST(Schedule, AlphasCumprodMatchUpstreamFloat64) {
+  LF_REQUIRE_SHARED();
   Schedule s = ld::make_schedule("cosine", 1000);
   auto ref = golden("schedule_alphas_cumprod.npy");
   double err = lf::test::diff(s.alphas_cumprod, ref).max_abs;
@@ -61,6 +63,7 @@ TEST(Schedule, AlphasCumprodMatchUpstreamFloat64) {
 }
 
 TEST(Schedule, Ddim50RespacingMatchesGoldenExactly) {
+  LF_REQUIRE_SHARED();
   Schedule base = ld::make_schedule("cosine", 1000);
   auto use = ld::space_timesteps(1000, "ddim50");
   EXPECT_EQ(use, range_vec(0, 1000, 20));

@@ -133,7 +133,11 @@ TEST(CapsuleConfig, RadiiAndValidation) {
 
 class PenetrationTest : public ::testing::Test {
  protected:
-  torch::Tensor pose_ = lf::io::read_npy(lf::test::shared_path(kPosePath)).to(torch::kFloat64);  // (76, 22, 3)
+  void SetUp() override {
+    LF_REQUIRE_SHARED();
+    pose_ = lf::io::read_npy(lf::test::shared_path(kPosePath)).to(torch::kFloat64);  // (76, 22, 3)
+  }
+  torch::Tensor pose_;
 };
 
 TEST_F(PenetrationTest, FarCopyHasNoPenetration) {

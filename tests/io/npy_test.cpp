@@ -115,6 +115,7 @@ TEST(Npy, WrittenHeaderHasNumpyLayout) {
 }
 
 TEST(NpyGolden, ReadsRealFilesFromShared) {
+  LF_REQUIRE_SHARED();
   auto mean_path = lf::test::shared_path("golden/intergen-tiny/global_mean.npy");
   auto h = read_npy_header(mean_path);
   EXPECT_EQ(h.descr, "<f4");

@@ -11,9 +11,20 @@ namespace fs = std::filesystem;
 
 namespace lf::test {
 
-std::string shared_path(const std::string& rel) {
+std::string shared_root() {
   const char* env = std::getenv("LF_SHARED_DIR");
-  fs::path root = env && *env ? fs::path(env) : fs::path(LF_SHARED_DIR);
+  return env && *env ? std::string(env) : std::string(LF_SHARED_DIR);
+}
+
+bool have_shared() { return fs::is_directory(shared_root()); }
+
+bool in_ci() {
+  const char* ci = std::getenv("CI");
+  return ci && *ci && std::string(ci) != "false" && std::string(ci) != "0";
+}
+
+std::string shared_path(const std::string& rel) {
+  fs::path root = shared_root();
   fs::path p = root / rel;
   LF_CHECK(fs::exists(p), "test input missing: {} (the shared folder is expected at {}; set "
            "LF_SHARED_DIR to point elsewhere)", p.string(), root.string());

@@ -21,6 +21,23 @@ struct SeedingFixture : public ::testing::Test {
 /// missing file if it does not exist, so the test fails saying exactly what is absent.
 std::string shared_path(const std::string& rel);
 
+/// The shared folder's root (LF_SHARED_DIR from the environment, else the configured default).
+std::string shared_root();
+/// True when the shared folder exists.
+bool have_shared();
+/// True under CI (environment CI set and not "false" / "0"): a missing shared folder is then a failure.
+bool in_ci();
+
+/// First statement of a test (or fixture SetUp) that reads ../shared: without the folder it skips,
+/// naming the path to set (scripts/test.sh lists the skips), except under CI, where it fails.
+#define LF_REQUIRE_SHARED()                                                                             \
+  do {                                                                                                  \
+    if (!::lf::test::have_shared()) {                                                                   \
+      if (::lf::test::in_ci()) FAIL() << "CI: the shared folder is missing: " << ::lf::test::shared_root(); \
+      GTEST_SKIP() << "needs the shared folder " << ::lf::test::shared_root() << " (set LF_SHARED_DIR)"; \
+    }                                                                                                   \
+  } while (0)
+
 /// The golden array `name` of ../shared/golden/intergen-tiny (read with lf::io::read_npy).
 torch::Tensor golden(const std::string& name);
 
