@@ -18,6 +18,7 @@
 #include "lf/io/npy.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/features.h"
+#include "lf/text/unicode.h"
 
 namespace fs = std::filesystem;
 
@@ -130,6 +131,13 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
       if (std::find(unknown.begin(), unknown.end(), w) == unknown.end()) {
         listed += (unknown.empty() ? "" : ", ") + w;
         unknown.push_back(w);
+      }
+  if (!text::have_unicode_tables())
+    for (const auto& t : texts)
+      if (std::any_of(t.begin(), t.end(), [](char c) { return static_cast<unsigned char>(c) >= 0x80; })) {
+        r.notes.push_back("text: this build has no Unicode tables (built without utf8proc): the prompt's non-ASCII "
+                          "characters are classified as ASCII-only, so its tokens can differ from the reference's");
+        break;
       }
   if (!unknown.empty())
     r.notes.push_back(fmt::format("text: {} word(s) outside the checkpoint's vocabulary read as unknown: {}",

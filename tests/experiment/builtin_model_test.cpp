@@ -14,6 +14,7 @@
 #include "lf/io/checkpoint.h"
 #include "lf/model/intergen.h"
 #include "lf/motion/features.h"
+#include "lf/text/unicode.h"
 #include "lf/train/trainer.h"
 #include "tests/support/testing.h"
 
@@ -150,6 +151,21 @@ TEST(BuiltinModel, DamagedJsonMetadataIsAnErrorNotAnArchiveWithoutAssets) {
   io::save_tensor_archive(other, io::module_state(*net), "converted by some script");
   InterGenPipeline pipe(small_model(), other, torch::kCPU);
   EXPECT_FALSE(pipe.has_embedded_vocab());
+}
+
+TEST(BuiltinModel, ANonAsciiPromptWithoutUnicodeTablesIsANote) {
+  // Only a build without utf8proc classifies non-ASCII characters differently from the reference;
+  // it says so for such a prompt (and only then).
+  test::TempDir dir;
+  auto path = write_archive(dir, true, torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  auto cfg = config_for(path);
+  cfg.text = "two people walk caf\xc3\xa9";
+  auto r = generate(cfg);
+  bool noted = false;
+  for (const auto& n : r.notes) noted = noted || n.find("no Unicode tables") != std::string::npos;
+  EXPECT_EQ(noted, !text::have_unicode_tables());
+  cfg.text = "two people walk";
+  for (const auto& n : generate(cfg).notes) EXPECT_EQ(n.find("no Unicode tables"), std::string::npos) << n;
 }
 
 TEST(BuiltinModel, SampleOptionsThatContradictTheStrategyAreAnError) {
