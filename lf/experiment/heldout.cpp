@@ -10,13 +10,12 @@
 #include "lf/eval/control_metrics.h"
 #include "lf/io/atomic_file.h"
 #include "lf/io/yaml_config.h"
+#include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::experiment {
 namespace {
-
-constexpr int64_t kFootJoints[] = {7, 8, 10, 11};  // ankles and feet
 
 io::Json quality_json(const MotionQuality& q) {
   auto j = io::Json::object();
@@ -88,8 +87,7 @@ MotionQuality motion_quality(const torch::Tensor& joints, const motion::CapsuleC
   for (int64_t p = 0; p < 2; ++p) {
     q.foot_skating_ratio += eval::foot_skating_ratio(j[p]) / 2;
     q.bone_length_std_m += eval::bone_length_std(j[p]) / 2;
-    auto feet = j[p].index_select(1, torch::tensor(std::vector<int64_t>(std::begin(kFootJoints), std::end(kFootJoints))));
-    auto lowest = std::get<0>(feet.select(-1, 1).min(-1));                         // (T)
+    auto lowest = motion::lowest_foot_height(j[p]);                                 // (T)
     q.floor_height_m += lowest.median().item<double>() / 2;
     q.floating_ratio += (lowest > kFloatingHeightM).to(torch::kFloat64).mean().item<double>() / 2;
   }

@@ -135,29 +135,22 @@ torch::Tensor PaceController::skeleton_delta(const torch::Tensor& feat) const {
   // The leader's own bones (median over frames): the root is steered, the limbs keep their lengths.
   // Positions only: the per-frame corrections fed through the velocity channels (std ~1 cm/frame)
   // made the update diverge on the built-in model (bone-length std 24 cm; docs/guidance.md).
-  const auto sz = feat.sizes().vec();
-  auto pos = feat.narrow(-1, lf::motion::kPos.begin, lf::motion::kPos.size())
-                 .reshape({sz[0], sz[1], kJoints, kCoords});                      // (B, T, 22, 3)
+  auto pos = lf::motion::positions(feat);                                         // (B, T, 22, 3)
   auto ref = std::get<0>(lf::motion::tree_bone_lengths(pos).median(1, /*keepdim=*/true));  // (B, 1, 21)
   auto d = (lf::motion::fix_bone_lengths(pos, ref) - pos) * cfg_.bone_weight;      // (B, T, 22, 3)
-  auto dpos = d.reshape({sz[0], sz[1], kJoints * kCoords});                       // (B, T, 66)
-  return torch::cat({dpos, torch::zeros({sz[0], sz[1], kFeatDim - dpos.size(-1)}, feat.options())}, -1);
+  auto delta = torch::zeros_like(feat);                                           // (B, T, 262)
+  lf::motion::positions(delta).copy_(d);
+  return delta;
 }
 
-torch::Tensor PaceController::floor_delta(const torch::Tensor& feat) const {
+torch::Tensor PaceController::floor_delta(const torch::Tensor& feat, bool edit_velocity) const {
   // A vertical offset per frame (smoothed like the path offset) that brings the lowest foot joint to
   // the floor, y = 0: a walking body has a foot on the ground in every frame.
-  const auto sz = feat.sizes().vec();
-  auto pos = feat.narrow(-1, lf::motion::kPos.begin, lf::motion::kPos.size())
-                 .reshape({sz[0], sz[1], kJoints, kCoords});                      // (B, T, 22, 3)
-  auto feet = torch::tensor({lf::motion::kFootLeft[0], lf::motion::kFootLeft[1], lf::motion::kFootRight[0],
-                             lf::motion::kFootRight[1]}, torch::kLong).to(feat.device());
-  auto lowest = std::get<0>(pos.index_select(2, feet).select(-1, 1).min(-1));    // (B, T)
+  auto lowest = lf::motion::lowest_foot_height(lf::motion::positions(feat));       // (B, T)
   auto dy = lf::motion::gaussian_filter(-lowest * cfg_.floor_weight, cfg_.smooth_sigma, 1);  // (B, T)
   auto off = torch::stack({torch::zeros_like(dy), dy, torch::zeros_like(dy)}, -1);  // (B, T, 3)
   auto delta = offset_delta(off, /*rigid=*/true);                                // (B, T, 262)
-  if (cfg_.edit_velocity == "final" && !final_step_)
-    delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
+  if (!edit_velocity) lf::motion::velocities(delta).zero_();
   return delta;
 }
 
@@ -220,6 +213,10 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   auto std_all = norm.std().to(torch::kFloat32);                                  // (262)
   auto sums_before = error_sums(s.x0);                                            // (4)
   auto x0 = s.x0.clone();                                                         // (B, T, 524)
+  // edit_velocity final: velocities follow the edits only on the returned x0 (k = 0); on the
+  // random-weight golden model per-frame offsets of metres fed back through the velocity
+  // channels make the DDIM update diverge. Smooth offsets of a trained model can edit them always.
+  const bool edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
   for (int64_t p : leaders_) {
     auto xl = person(x0, p);                                                      // (B, T, 262) view
     auto root = norm.denormalize(xl).narrow(-1, 0, kCoords).detach();             // (B, T, 3)
@@ -248,17 +245,12 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
     auto frame_w = mf.amax(-1, true);                                              // (B, T, 1)
     auto off = lf::motion::masked_gaussian_filter(off_final * mf, frame_w, cfg_.smooth_sigma, 1);  // (B, T, 3)
     if (after_window(s.k)) off = off * cfg_.late_scale;
-    // edit_velocity final: velocities follow the offset only on the returned x0 (k = 0); on the
-    // random-weight golden model per-frame offsets of metres fed back through the velocity
-    // channels make the DDIM update diverge. Smooth offsets of a trained model can edit them always.
     auto delta = offset_delta(off, rigid_);
-    if (rigid_ && cfg_.edit_velocity == "final" && s.k != 0)
-      delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
+    if (rigid_ && !edit_velocity) lf::motion::velocities(delta).zero_();
     xl.add_(delta / std_all);
-    final_step_ = s.k == 0;
     if (s.k >= cfg_.body_min_step) {
       if (cfg_.bone_weight > 0) xl.add_(skeleton_delta(norm.denormalize(xl)) / std_all);
-      if (cfg_.floor_weight > 0) xl.add_(floor_delta(norm.denormalize(xl)) / std_all);
+      if (cfg_.floor_weight > 0) xl.add_(floor_delta(norm.denormalize(xl), edit_velocity) / std_all);
     }
   }
   if (cfg_.carry_edit) s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);  // keep the network's noise estimate

@@ -67,12 +67,11 @@ class PaceController : public lf::diffusion::StepHook {
   /// constrained frames — read on the host once per step (one synchronisation).
   torch::Tensor error_sums(const torch::Tensor& x0) const;
   /// The skeleton term's edit of one leader: feat (B, T, 262) denormalised -> (B, T, 262) change
-  /// (metres; positions toward the sample's median bone lengths by bone_weight, velocities with them
-  /// when edit_velocity is every).
+  /// (metres; positions only, toward the sample's median bone lengths by bone_weight).
   torch::Tensor skeleton_delta(const torch::Tensor& feat) const;
   /// The floor term's edit: feat (B, T, 262) denormalised -> (B, T, 262) rigid vertical offset
-  /// (positions and velocities) moving the lowest foot joint toward y = 0 by floor_weight.
-  torch::Tensor floor_delta(const torch::Tensor& feat) const;
+  /// moving the lowest foot joint toward y = 0 by floor_weight (velocities too if edit_velocity).
+  torch::Tensor floor_delta(const torch::Tensor& feat, bool edit_velocity) const;
 
   std::optional<torch::Device> device_;   ///< where norm_d_ / points_d_ / mask_d_ live
   std::optional<lf::motion::Normalizer> norm_d_;
@@ -84,7 +83,6 @@ class PaceController : public lf::diffusion::StepHook {
   std::vector<bool> in_window_;
   std::vector<int64_t> leaders_;
   bool rigid_ = true;
-  bool final_step_ = false;  ///< after_model is at k = 0 (edit_velocity final edits velocities there)
   torch::Generator gen_;
   torch::Tensor last_x0_;  ///< (B, T, 524) normalised x0 of the previous step (rigid noised reference)
   std::vector<StepStats> stats_;

@@ -1,4 +1,4 @@
-// lf/motion/bone_lengths.cpp — tree bone lengths and their re-imposition (see bone_lengths.h).
+// lf/motion/bone_lengths.cpp — tree bone lengths, their re-imposition, the lowest foot (see bone_lengths.h).
 #include "lf/motion/bone_lengths.h"
 
 #include <vector>
@@ -46,6 +46,12 @@ torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor&
     out[static_cast<size_t>(j)] = out[static_cast<size_t>(p)] + unit * len.select(-1, j - 1).unsqueeze(-1);
   }
   return torch::stack(out, -2);                                                  // (..., 22, 3)
+}
+
+torch::Tensor lowest_foot_height(const torch::Tensor& joints) {
+  check_joints22(joints, "lowest_foot_height");
+  auto feet = torch::tensor({kFootLeft[0], kFootLeft[1], kFootRight[0], kFootRight[1]}, torch::kLong).to(joints.device());
+  return std::get<0>(joints.index_select(-2, feet).select(-1, 1).min(-1));    // (...)
 }
 
 }  // namespace lf::motion

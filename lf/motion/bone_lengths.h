@@ -1,7 +1,8 @@
-// lf/motion/bone_lengths.h — bone lengths along the SMPL-22 tree (lf::motion::kParents) and
-// re-imposing them: used by the data cleaning (constant bones for Kinect skeletons, lf/data) and by
-// the Pace Controller's skeleton term (the leader's bones kept at their own lengths while its root is
-// steered, lf/guidance).
+// lf/motion/bone_lengths.h — measurements of SMPL-22 joint tensors that the data cleaning, the
+// held-out comparison and the guidance share: bone lengths along the tree (lf::motion::kParents) and
+// re-imposing them (constant bones for Kinect skeletons in lf/data; the Pace Controller's skeleton
+// term in lf/guidance), and the height of the lowest foot joint (floor contact: lf heldout's floor
+// and floating numbers, the Pace Controller's floor term).
 #pragma once
 
 #include <torch/torch.h>
@@ -16,5 +17,9 @@ torch::Tensor tree_bone_lengths(const torch::Tensor& joints);
 /// p'_j = p'_parent + L_j · unit(p_j − p_parent). joints (..., 22, 3) -> (..., 22, 3), same dtype.
 /// A zero-length bone keeps its parent's position.
 torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor& lengths);
+
+/// Height (y) of the lowest of the four foot joints (ankles kFootLeft[0] / kFootRight[0], feet
+/// [1]) per frame: joints (..., 22, 3) -> (...).
+torch::Tensor lowest_foot_height(const torch::Tensor& joints);
 
 }  // namespace lf::motion
