@@ -37,6 +37,7 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.group("model", model, "network sizes (configs/model/*.yaml)");
   v.group("diffusion", diffusion, "schedule and sampler");
   v.group("assets", assets, "weights, vocabulary and statistics files");
+  v.group("inference", inference, "how the network runs: exact fp32 or fast bf16, TF32, attention kernel, CUDA graphs");
   v.group("guidance", guidance, "Leader-Follower guidance (used when trajectory is set; docs/guidance.md)");
   v.field("trajectory", trajectory,
           {"leader root-path file(s) .csv/.json/.npy: one for leader 1|2, two (person 1, 2) for both; [] = text only"});
@@ -75,6 +76,7 @@ GenerationSession::GenerationSession(const GenerateConfig& cfg) : cfg_(cfg) {
   torch::Device device = parse_device(cfg_.device, "device");
   Timer timer;
   pipe_ = std::make_unique<InterGenPipeline>(cfg_.model, cfg_.assets.checkpoint, device);
+  for (const auto& n : pipe_->set_inference(cfg_.inference).notes) notes_.push_back(n);
   // A self-contained checkpoint (lf train tokenizer: words) brings its vocabulary and statistics;
   // the asset files are then not opened (an explicitly set path is reported as ignored).
   const AssetsConfig defaults;

@@ -21,6 +21,7 @@
 #include "lf/experiment/metrics.h"
 #include "lf/guidance/config.h"
 #include "lf/io/json.h"
+#include "lf/model/inference.h"
 #include "lf/model/config.h"
 #include "lf/motion/normalizer.h"
 
@@ -39,6 +40,7 @@ struct GenerateConfig : Config {
   model::ModelConfig model;
   diffusion::DiffusionConfig diffusion;
   AssetsConfig assets;
+  model::InferenceConfig inference;   ///< precision / TF32 / attention kernel / CUDA graphs
   guidance::GuidanceConfig guidance;  ///< used only when `trajectory` is set
   /// Leader root-path files (docs/trajectories.md): one for guidance.pace.leader 1 or 2, two
   /// (person 1's, person 2's) for "both"; empty = text-only generation (no guidance).

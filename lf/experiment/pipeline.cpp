@@ -1,6 +1,9 @@
 #include "lf/experiment/pipeline.h"
 
+#include <algorithm>
+
 #include "lf/core/error.h"
+#include "lf/core/cuda_graph.h"
 #include "lf/io/checkpoint.h"
 #include "lf/motion/features.h"
 #include "lf/train/trainer.h"
@@ -109,18 +112,52 @@ torch::Tensor InterGenPipeline::encode_tokens(const torch::Tensor& tokens) {
   return net_->encode_text(tokens.to(torch::kInt64).to(device_));  // (N, W)
 }
 
-diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, double cfg_weight) {
-  auto c = cond.to(device_);
-  if (cfg_weight == 1.0) {
-    return [this, c](const torch::Tensor& x, const torch::Tensor& t) {
-      return net_->denoise(x, t.to(device_), c);
-    };
-  }
-  auto c2 = torch::cat({c, torch::zeros_like(c)}, 0);  // (2B, W): cond rows then uncond rows
-  return [this, c2, cfg_weight](const torch::Tensor& x, const torch::Tensor& t) {
-    auto out = net_->denoise(torch::cat({x, x}, 0), torch::cat({t, t}, 0).to(device_), c2);  // (2B, T, F)
-    return diffusion::cfg_combine(out, cfg_weight);                                         // (B, T, F)
+model::InferencePlan InterGenPipeline::set_inference(const model::InferenceConfig& cfg) {
+  cfg.validate();
+  auto state = [this] {
+    std::vector<torch::Tensor> v;
+    for (auto& p : net_->decoder->parameters()) v.push_back(p);
+    for (auto& b : net_->decoder->buffers()) v.push_back(b);
+    return v;
   };
+  const bool to_fast = cfg.precision == "fast" && model::denoiser_dtype(net_) == torch::kFloat32;
+  if (to_fast) {
+    fp32_decoder_.clear();
+    for (auto& t : state()) fp32_decoder_.push_back(t.detach().to(torch::kCPU, /*non_blocking=*/false, /*copy=*/true));
+  }
+  plan_ = model::apply_inference(net_, cfg, device_);
+  graphs_.clear();  // captured with the previous weights' addresses and kernels
+  if (cfg.precision == "exact" && !fp32_decoder_.empty()) {  // bf16 dropped mantissa bits: restore them
+    torch::NoGradGuard no_grad;
+    auto now = state();
+    LF_INTERNAL_ASSERT(now.size() == fp32_decoder_.size(), "set_inference: decoder state changed size");
+    for (size_t i = 0; i < now.size(); ++i) now[i].copy_(fp32_decoder_[i]);
+    fp32_decoder_.clear();
+  }
+  return plan_;
+}
+
+diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, double cfg_weight) {
+  const auto dtype = model::denoiser_dtype(net_);
+  auto c = cond.to(device_).to(dtype);  // (B, W)
+  if (cfg_weight != 1.0) c = torch::cat({c, torch::zeros_like(c)}, 0);  // (2B, W): cond rows then uncond rows
+  // in = {x (B, T, F) fp32, t (B,) int64, cond rows (B or 2B, W)} -> {x0 (B, T, F) fp32}
+  TensorListFn fn = [this, cfg_weight, dtype](const TensorList& in) -> TensorList {
+    const auto& x = in[0];
+    const auto t = in[1].to(device_);
+    if (cfg_weight == 1.0) return {net_->denoise(x.to(dtype), t, in[2]).to(torch::kFloat32)};  // (B, T, F)
+    auto xx = torch::cat({x, x}, 0).to(dtype);                                                 // (2B, T, F)
+    auto out = net_->denoise(xx, torch::cat({t, t}, 0), in[2]).to(torch::kFloat32);
+    return {diffusion::cfg_combine(out, cfg_weight)};                                          // (B, T, F)
+  };
+  if (plan_.cuda_graph) {
+    // One graph per (weight, shapes), kept across samples: cond is an input, not a constant.
+    const auto key = fmt::format("{}:{}", cfg_weight, c10::toString(dtype));
+    auto it = graphs_.find(key);
+    if (it == graphs_.end()) it = graphs_.emplace(key, graphed(std::move(fn), graph_status_)).first;
+    fn = it->second;
+  }
+  return [fn, c](const torch::Tensor& x, const torch::Tensor& t) { return fn({x, t, c})[0]; };
 }
 
 diffusion::SampleResult InterGenPipeline::sample(const torch::Tensor& cond, const torch::Tensor& x_T,
@@ -128,6 +165,12 @@ diffusion::SampleResult InterGenPipeline::sample(const torch::Tensor& cond, cons
                                                  diffusion::SampleOptions opt, torch::Generator* gen) {
   LF_CHECK_SHAPE(x_T, {cond.size(0), -1, 2 * net_->config().input_dim}, "initial noise x_T");
   auto schedule = diffusion::sampling_schedule(dcfg);
+  // The denoiser checks its timesteps only on the CPU (a CUDA check would read the device every
+  // call); every timestep this schedule can feed it is checked here, once.
+  const int64_t t_max = *std::max_element(schedule.timestep_map.begin(), schedule.timestep_map.end());
+  LF_CHECK(t_max < net_->config().max_len,
+           "sample: diffusion timestep {} is outside the timestep table (model.max_len = {}); use fewer "
+           "diffusion_steps or a larger max_len", t_max, net_->config().max_len);
   // diffusion.strategy decides the method and eta; a caller's different choice in opt is an error,
   // not silently replaced (SampleOptions' own defaults mean "not chosen").
   const auto base = diffusion::sample_options(dcfg);

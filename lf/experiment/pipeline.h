@@ -9,15 +9,18 @@
 
 #include <torch/torch.h>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "lf/core/cuda_graph.h"
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/io/json.h"
 #include "lf/model/config.h"
+#include "lf/model/inference.h"
 #include "lf/model/intergen.h"
 #include "lf/motion/normalizer.h"
 #include "lf/text/tokenizer.h"
@@ -56,8 +59,17 @@ class InterGenPipeline {
   torch::Tensor encode_tokens(const torch::Tensor& tokens);
   torch::Tensor encode_texts(const std::vector<std::string>& texts) { return encode_tokens(tokenize(texts)); }
 
-  /// The CFG denoiser for a fixed cond (B, W): x (B, T, F), t (B,) -> x0 (B, T, F).
-  /// weight 1 runs only the conditional branch (no doubled batch).
+  /// Sets the inference mode (precision, TF32, attention kernel, CUDA graphs; lf/model/inference.h).
+  /// The pipeline starts in the default InferenceConfig (exact fp32, no graphs off CUDA). Going
+  /// fast keeps a CPU copy of the decoder's fp32 state, so a later exact mode is bit-exact again.
+  model::InferencePlan set_inference(const model::InferenceConfig& cfg);
+  const model::InferencePlan& inference() const { return plan_; }
+  /// Captures, replays and any capture failure of the denoiser's CUDA graphs.
+  const GraphStatus& graph_status() const { return *graph_status_; }
+
+  /// The CFG denoiser for a fixed cond (B, W): x (B, T, F) fp32, t (B,) -> x0 (B, T, F) fp32 (the
+  /// network itself may run in bf16: inference precision fast). weight 1 runs only the conditional
+  /// branch (no doubled batch). With CUDA graphs on, each shape is captured once and replayed.
   diffusion::DenoiseFn cfg_denoiser(const torch::Tensor& cond, double cfg_weight);
 
   /// Full DDIM/DDPM sampling from x_T (B, T, F) normalised; result x0 normalised (B, T, F).
@@ -75,6 +87,10 @@ class InterGenPipeline {
   std::optional<text::WordTokenizer> words_;
   torch::Tensor embedded_mean_, embedded_std_;  // (262,) float32 when embedded
   int64_t context_length_;
+  model::InferencePlan plan_;
+  std::vector<torch::Tensor> fp32_decoder_;  ///< decoder state kept (on the CPU) while it runs in bf16
+  std::map<std::string, TensorListFn> graphs_;  ///< graphed CFG denoisers by weight and dtype
+  std::shared_ptr<GraphStatus> graph_status_ = std::make_shared<GraphStatus>();
 };
 
 }  // namespace lf::experiment

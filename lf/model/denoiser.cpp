@@ -67,7 +67,10 @@ torch::Tensor InterDenoiserImpl::forward(const torch::Tensor& x, const torch::Te
            c10::toString(t.scalar_type()));
   LF_CHECK(cond.defined(), "InterDenoiser: cond is undefined (pass zeros for the unconditional branch)");
   LF_CHECK_SHAPE(cond, {B, options.text_emb_dim()}, "InterDenoiser cond");
-  if (B > 0) {
+  // Checked where it costs nothing: a CUDA tensor would need a device-to-host read (a full
+  // synchronisation) in every call; the sampler's timesteps come from a schedule that
+  // lf::experiment::InterGenPipeline::sample checks against max_len once.
+  if (B > 0 && t.device().is_cpu()) {
     const int64_t t_min = t.min().item<int64_t>(), t_max = t.max().item<int64_t>();
     LF_CHECK(t_min >= 0 && t_max < options.max_len(), "InterDenoiser: timesteps must be in [0, {}), got [{}, {}]",
              options.max_len(), t_min, t_max);

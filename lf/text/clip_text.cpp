@@ -45,7 +45,7 @@ torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const 
     k = kvp[0], v = kvp[1];
   }
   // Heads: (B, H, T, hd); q scaled before the product, as torch.nn.functional.multi_head_attention_forward.
-  q = q.view({B, Tq, H, hd}).transpose(1, 2) / std::sqrt(static_cast<double>(hd));
+  q = q.view({B, Tq, H, hd}).transpose(1, 2);
   k = k.view({B, Tk, H, hd}).transpose(1, 2);
   v = v.view({B, Tk, H, hd}).transpose(1, 2);
   int64_t keys = Tk;
@@ -59,20 +59,35 @@ torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const 
     if (kpm.defined()) kpm = torch::cat({kpm, torch::zeros({B, 1}, kpm.options())}, 1);  // (B, Tk+1)
     if (mask.defined()) mask = torch::constant_pad_nd(mask, {0, 1}, 0);                // (Tq, Tk+1)
   }
-  auto scores = torch::matmul(q, k.transpose(-2, -1));  // (B, H, Tq, keys)
-  if (mask.defined()) {
-    LF_CHECK_SHAPE(mask, {Tq, keys}, "MultiheadAttention attn_mask");
-    scores = scores + mask;
-  }
+  if (mask.defined()) LF_CHECK_SHAPE(mask, {Tq, keys}, "MultiheadAttention attn_mask");
   if (kpm.defined()) {
     LF_CHECK_SHAPE(kpm, {B, keys}, "MultiheadAttention key_padding_mask");
     LF_CHECK(kpm.scalar_type() == torch::kBool, "MultiheadAttention key_padding_mask must be bool (true = ignore)");
-    scores = scores.masked_fill(kpm.view({B, 1, 1, keys}), -std::numeric_limits<float>::infinity());
   }
-  auto probs = torch::softmax(scores, -1);
-  if (options.dropout() > 0 && is_training()) probs = torch::dropout(probs, options.dropout(), true);
-  auto out = torch::matmul(probs, v).transpose(1, 2).reshape({B, Tq, E});  // (B, Tq, E)
-  return out_proj(out);
+  torch::Tensor out;  // (B, H, Tq, hd)
+#if LF_HAVE_SDPA
+  if (options.fused() && !(options.dropout() > 0 && is_training())) {
+    // One additive mask (B or 1, 1, Tq or 1, keys) in the activations' dtype: -inf where ignored.
+    torch::Tensor add;
+    if (mask.defined()) add = mask.to(q.scalar_type()).view({1, 1, Tq, keys});
+    if (kpm.defined()) {
+      auto pad = torch::zeros({B, 1, 1, keys}, q.options())
+                     .masked_fill(kpm.view({B, 1, 1, keys}), -std::numeric_limits<float>::infinity());
+      add = add.defined() ? add + pad : pad;
+    }
+    const c10::optional<at::Tensor> add_opt = add.defined() ? c10::optional<at::Tensor>(add) : c10::nullopt;
+    out = at::scaled_dot_product_attention(q, k, v, add_opt, 0.0, false, 1.0 / std::sqrt(static_cast<double>(hd)));
+  }
+#endif
+  if (!out.defined()) {
+    auto scores = torch::matmul(q / std::sqrt(static_cast<double>(hd)), k.transpose(-2, -1));  // (B, H, Tq, keys)
+    if (mask.defined()) scores = scores + mask;
+    if (kpm.defined()) scores = scores.masked_fill(kpm.view({B, 1, 1, keys}), -std::numeric_limits<float>::infinity());
+    auto probs = torch::softmax(scores, -1);
+    if (options.dropout() > 0 && is_training()) probs = torch::dropout(probs, options.dropout(), true);
+    out = torch::matmul(probs, v);
+  }
+  return out_proj(out.transpose(1, 2).reshape({B, Tq, E}));  // (B, Tq, E)
 }
 
 // ---- CLIP text transformer -----------------------------------------------------------------------

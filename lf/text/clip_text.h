@@ -6,13 +6,22 @@
 //   clip_transformer.resblocks.N.{ln_1, ln_2}.{weight, bias}
 //   clip_transformer.resblocks.N.mlp.{c_fc, c_proj}.{weight, bias}
 // Blocks are pre-norm, with QuickGELU (x * sigmoid(1.702 x)), LayerNorm eps 1e-5 and an additive
-// causal mask that is rebuilt on every call (it is not a state tensor). Everything is fp32 and
-// device-agnostic (the mask follows the input's device).
+// causal mask that is rebuilt on every call (it is not a state tensor). fp32 by default (a bf16
+// copy runs in bf16: lf/model/inference.h) and device-agnostic (the mask follows the input's device).
 #pragma once
 
 #include <torch/torch.h>
 
 #include <cstdint>
+
+#include <torch/version.h>
+
+/// libtorch >= 2.1 has at::scaled_dot_product_attention with an explicit scale (fused kernels).
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 1)
+#define LF_HAVE_SDPA 1
+#else
+#define LF_HAVE_SDPA 0
+#endif
 
 namespace lf::text {
 
@@ -30,7 +39,13 @@ struct MultiheadAttentionOptions {
   TORCH_ARG(int64_t, num_heads);
   TORCH_ARG(double, dropout) = 0.0;       ///< on the attention probabilities, training only
   TORCH_ARG(bool, add_zero_attn) = false; ///< append an all-zero key/value after the projections
+  /// Inference: one fused scaled_dot_product_attention call instead of matmul -> softmax -> matmul
+  /// (libtorch >= 2.1; same semantics, zero slot included; ignored where unavailable or in training).
+  TORCH_ARG(bool, fused) = false;
 };
+
+/// Whether this libtorch has the fused attention call (MultiheadAttentionOptions::fused).
+constexpr bool fused_attention_available() { return LF_HAVE_SDPA != 0; }
 
 class MultiheadAttentionImpl : public torch::nn::Module {
  public:

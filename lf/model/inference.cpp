@@ -1,0 +1,53 @@
+#include "lf/model/inference.h"
+
+#include "lf/core/cuda_graph.h"
+#include "lf/core/error.h"
+
+namespace lf::model {
+
+void InferenceConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("precision", precision,
+          {"exact: fp32 (the reference's numbers); fast: the denoiser in bf16 (text path, sampler and guidance "
+           "stay fp32)", {}, {"exact", "fast"}});
+  v.field("tf32", tf32, {"CUDA: let fp32 matrix products use TF32 tensor cores (exact mode only changes by ~1e-3)"});
+  v.field("attention", attention,
+          {"attention kernel: auto (fused where libtorch >= 2.1 has it), fused, matmul (matmul-softmax-matmul)", {},
+           {"auto", "fused", "matmul"}});
+  v.field("cuda_graph", cuda_graph, {"CUDA: capture each denoiser call once per shape and replay it every step"});
+}
+
+void InferenceConfig::validate() const {
+  LF_CHECK(precision == "exact" || precision == "fast", "precision: got \"{}\", expected exact or fast", precision);
+  LF_CHECK(attention == "auto" || attention == "fused" || attention == "matmul",
+           "attention: got \"{}\", expected auto, fused or matmul", attention);
+}
+
+torch::ScalarType denoiser_dtype(InterGen& net) { return net->decoder->net->motion_embed->weight.scalar_type(); }
+
+InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::Device device) {
+  cfg.validate();
+  InferencePlan plan;
+  plan.denoiser_dtype = cfg.precision == "fast" ? torch::kBFloat16 : torch::kFloat32;
+  net->decoder->to(plan.denoiser_dtype);
+
+  const bool want_fused = cfg.attention != "matmul";
+  plan.fused_attention = want_fused && lf::text::fused_attention_available();
+  if (cfg.attention == "fused" && !plan.fused_attention)
+    plan.notes.push_back(fmt::format("inference.attention: fused was asked for, but libtorch {} has no "
+                                     "scaled_dot_product_attention (>= 2.1); using matmul-softmax-matmul",
+                                     TORCH_VERSION));
+  for (auto& m : net->modules(/*include_self=*/false))
+    if (auto* mha = dynamic_cast<lf::text::MultiheadAttentionImpl*>(m.get())) mha->options.fused(plan.fused_attention);
+
+  plan.tf32 = cfg.tf32 && device.is_cuda();
+  if (cfg.tf32 && !device.is_cuda()) plan.notes.push_back("inference.tf32: ignored on the CPU (no TF32 there)");
+  at::globalContext().setFloat32MatmulPrecision(plan.tf32 ? "high" : "highest");
+
+  plan.cuda_graph = cfg.cuda_graph && device.is_cuda() && lf::cuda_graphs_built();
+  if (cfg.cuda_graph && device.is_cuda() && !lf::cuda_graphs_built())
+    plan.notes.push_back("inference.cuda_graph: this build has no CUDA graph support (see the configure log); "
+                         "running each step eagerly");
+  return plan;
+}
+
+}  // namespace lf::model

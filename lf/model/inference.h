@@ -1,0 +1,51 @@
+// lf/model/inference.h — how the InterGen network runs when sampling: the precision mode, TF32 for
+// fp32 matrix products on CUDA, the attention kernel and whether the sampler may replay one CUDA
+// graph per denoiser call (lf/core/cuda_graph.h; lf/experiment/pipeline applies it, the model only
+// carries the flag).
+//
+//   precision exact  fp32 everywhere (the reference's numbers; TF32 only when `tf32` is on).
+//   precision fast   the denoiser (decoder.*) in bf16: weights and activations. The text path
+//                    (CLIP + clipTransEncoder, run once per prompt) stays fp32, and so do the
+//                    sampler's arithmetic, classifier-free guidance and the guidance terms: the
+//                    denoiser's input is cast to bf16 and its x0 back to fp32 (lf/experiment/pipeline).
+//                    On CPUs with AVX512-BF16/AMX oneDNN runs these products several times faster.
+// Deviations from exact fp32 are measured in docs/benchmarks.md ("Inference modes").
+#pragma once
+
+#include <torch/torch.h>
+
+#include <string>
+#include <vector>
+
+#include "lf/core/config.h"
+#include "lf/model/intergen.h"
+
+namespace lf::model {
+
+struct InferenceConfig : lf::Config {
+  std::string precision = "exact";  ///< exact (fp32) | fast (bf16 denoiser)
+  bool tf32 = false;                ///< CUDA: fp32 matrix products may use TF32 (10-bit mantissa inputs)
+  std::string attention = "auto";   ///< auto (fused where libtorch has it) | fused | matmul
+  bool cuda_graph = true;           ///< CUDA: capture each denoiser call once, replay it every step
+  void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+};
+
+/// What apply_inference set up, and what the user should be told (printed by apps).
+struct InferencePlan {
+  torch::ScalarType denoiser_dtype = torch::kFloat32;  ///< the decoder's parameters
+  bool fused_attention = false;
+  bool tf32 = false;
+  bool cuda_graph = false;          ///< requested and possible on this device and build
+  std::vector<std::string> notes;   ///< e.g. "attention: fused requested, this libtorch has none"
+};
+
+/// Puts `net` (already on `device`) into the mode `cfg` asks for: casts the decoder to bf16 for
+/// `fast`, sets every attention module's kernel, and sets the process-wide TF32 switch on CUDA
+/// (it stays off for `tf32: false`, so a later exact run in the same process is fp32 again).
+InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::Device device);
+
+/// The dtype the denoiser's parameters have (what its input must be cast to).
+torch::ScalarType denoiser_dtype(InterGen& net);
+
+}  // namespace lf::model
