@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
 #include <utility>
 
+#include "lf/core/cuda_graph.h"
 #include "lf/core/error.h"
 #include "lf/motion/capsule.h"
 #include "lf/guidance/ksa_losses.h"
@@ -18,6 +22,86 @@ namespace {
 using lf::motion::kFeatDim;
 using lf::motion::kCoords;
 constexpr double kMinHorizontal = 1e-6;  // below this the leader→follower direction is undefined (m)
+
+/// L_joint + L_capsule (+ lambda L_velocity) on `frames` (B, T) bool; ja, jb (B, T, 22, 3) -> ().
+torch::Tensor adapter_loss(const AdapterConfig& cfg, const torch::Tensor& ja, const torch::Tensor& jb,
+                           const torch::Tensor& frames, const motion::CapsuleSet& caps) {
+  auto l_joint = joint_hinge_loss(ja, jb, cfg.delta, frames) + capsule_hinge_loss(ja, jb, caps, cfg.capsule_margin, frames);
+  if (cfg.lambda_velocity == 0 || ja.size(-3) < 2) return l_joint;
+  return l_joint + cfg.lambda_velocity * velocity_similarity_loss(ja, jb, frames, kVelocityCosEps, cfg.velocity_margin);
+}
+
+/// One pass's optimisation: in = {ja, jb (B, T, 22, 3) metres, colliding (B, T) bool, depth (B, T)
+/// metres} -> {the follower's offset (B, T, 3), S before, S after ()}. No host reads, no randomness.
+TensorList optimise(const AdapterConfig& cfg, const motion::CapsuleSet& caps, const TensorList& in) {
+  const auto& ja = in[0];
+  const auto& jb = in[1];
+  const auto& colliding = in[2];
+  const auto& depth = in[3];
+  auto cf = colliding.to(torch::kFloat32).unsqueeze(-1);                          // (B, T, 1)
+  // Reverse motion: along the horizontal leader→follower root direction by depth + push_m.
+  auto dir = jb.select(-2, 0) - ja.select(-2, 0);                                 // (B, T, 3)
+  dir.select(-1, 1).zero_();
+  auto len = dir.norm(2, -1, true);                                               // (B, T, 1)
+  auto fallback = torch::zeros_like(dir);
+  fallback.select(-1, 0).fill_(1.0);
+  dir = torch::where(len > kMinHorizontal, dir / len.clamp_min(kMinHorizontal), fallback);
+  auto push = dir * (depth.unsqueeze(-1) + cfg.push_m) * cf;        // (B, T, 3)
+  auto horiz = torch::ones({kCoords}, dir.options());
+  horiz[1] = 0;
+  // frames "colliding": only the colliding frames move (each on its own); "all": a smooth offset
+  // off = G(u) over every frame (G the Gaussian over frames), the losses counted on the colliding
+  // frames and their neighbours, so the follower's path bends instead of jumping.
+  const bool smooth = cfg.frames == "all";
+  auto loss_frames = colliding;                                                   // (B, T) bool
+  if (smooth && cfg.dilate_frames > 0) {
+    const int64_t w = 2 * cfg.dilate_frames + 1;
+    loss_frames = torch::max_pool1d(colliding.to(torch::kFloat32).unsqueeze(1), {w}, {1}, {cfg.dilate_frames})
+                      .squeeze(1) > 0.5;                                          // (B, T)
+  }
+  auto hc = smooth ? horiz.expand_as(push).clone() : horiz * cf;                  // (B, T, 3) free entries
+  auto G = [&](const torch::Tensor& u) { return smooth ? lf::motion::gaussian_filter(u, cfg.smooth_sigma, 1) : u; };
+  torch::Tensor off_final, loss_before, loss_after;                               // () each
+  {
+    // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
+    torch::NoGradGuard no_grad;
+    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg.delta, cfg.capsule_margin, cfg.lambda_velocity, cfg.velocity_margin});
+    auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
+    torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg.lr));
+    loss_before = adapter_loss(cfg, ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
+    for (int64_t i = 0; i < cfg.iters; ++i) {
+      // d S(G(push + var·hc)) / d var = hc · G^T(∇S), G symmetric (up to the replicated edges).
+      var.mutable_grad() = G(objective.grad(G(push + var * hc))) * hc;
+      opt.step();
+    }
+    off_final = G(push + var.detach() * hc);
+    loss_after = adapter_loss(cfg, ja, jb + off_final.unsqueeze(-2), loss_frames, caps);
+  }
+  return {off_final, loss_before, loss_after};
+}
+
+/// The graphed optimise() for this configuration and device, shared by every Adapter of the process
+/// (a chain is built per sample; one capture then serves them all).
+TensorListFn graphed_optimiser(const AdapterConfig& cfg, const motion::CapsuleSet& caps,
+                               std::shared_ptr<GraphStatus>& status) {
+  std::string key = fmt::format("{} {} {} {} {} {} {} {} {} {} {} {} [", cfg.delta, cfg.capsule_margin,
+                                cfg.lambda_velocity, cfg.velocity_margin, cfg.iters, cfg.lr, cfg.push_m, cfg.frames,
+                                cfg.smooth_sigma, cfg.dilate_frames, cfg.capsules.head_radius,
+                                caps.radius_sum.device().str());
+  for (double r : cfg.capsules.radii) key += fmt::format("{},", r);
+  static std::mutex mu;
+  // Never destroyed: the graphs hold CUDA memory that must not be freed after CUDA's teardown.
+  static auto* cache = new std::map<std::string, std::pair<TensorListFn, std::shared_ptr<GraphStatus>>>();
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache->find(key);
+  if (it == cache->end()) {
+    auto st = std::make_shared<GraphStatus>();
+    TensorListFn f = [cfg, caps](const TensorList& x) { return optimise(cfg, caps, x); };
+    it = cache->emplace(key, std::make_pair(graphed(std::move(f), st), st)).first;
+  }
+  status = it->second.second;
+  return it->second.first;
+}
 
 }  // namespace
 
@@ -47,11 +131,7 @@ void Adapter::to_device(torch::Device d, torch::ScalarType dtype) const {
 
 torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
                             const motion::CapsuleSet& caps) const {
-  // ja, jb (B, T, 22, 3); frames (B, T) bool: frames the joint terms count on.
-  auto l_joint = joint_hinge_loss(ja, jb, cfg_.delta, frames) +
-                 capsule_hinge_loss(ja, jb, caps, cfg_.capsule_margin, frames);
-  if (cfg_.lambda_velocity == 0 || ja.size(-3) < 2) return l_joint;
-  return l_joint + cfg_.lambda_velocity * velocity_similarity_loss(ja, jb, frames, kVelocityCosEps, cfg_.velocity_margin);
+  return adapter_loss(cfg_, ja, jb, frames, caps);  // ja, jb (B, T, 22, 3); frames (B, T) bool
 }
 
 torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
@@ -73,45 +153,13 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
     if (result) *result = r;
     return out;
   }
-  auto cf = colliding.to(torch::kFloat32).unsqueeze(-1);                          // (B, T, 1)
-  // Reverse motion: along the horizontal leader→follower root direction by depth + push_m.
-  auto dir = jb.select(-2, 0) - ja.select(-2, 0);                                 // (B, T, 3)
-  dir.select(-1, 1).zero_();
-  auto len = dir.norm(2, -1, true);                                               // (B, T, 1)
-  auto fallback = torch::zeros_like(dir);
-  fallback.select(-1, 0).fill_(1.0);
-  dir = torch::where(len > kMinHorizontal, dir / len.clamp_min(kMinHorizontal), fallback);
-  auto push = dir * (pen.depth_per_frame.unsqueeze(-1) + cfg_.push_m) * cf;        // (B, T, 3)
-  auto horiz = torch::ones({kCoords}, dir.options());
-  horiz[1] = 0;
-  // frames "colliding": only the colliding frames move (each on its own); "all": a smooth offset
-  // off = G(u) over every frame (G the Gaussian over frames), the losses counted on the colliding
-  // frames and their neighbours, so the follower's path bends instead of jumping.
-  const bool smooth = cfg_.frames == "all";
-  auto loss_frames = colliding;                                                   // (B, T) bool
-  if (smooth && cfg_.dilate_frames > 0) {
-    const int64_t w = 2 * cfg_.dilate_frames + 1;
-    loss_frames = torch::max_pool1d(colliding.to(torch::kFloat32).unsqueeze(1), {w}, {1}, {cfg_.dilate_frames})
-                      .squeeze(1) > 0.5;                                          // (B, T)
-  }
-  auto hc = smooth ? horiz.expand_as(push).clone() : horiz * cf;                  // (B, T, 3) free entries
-  auto G = [&](const torch::Tensor& u) { return smooth ? lf::motion::gaussian_filter(u, cfg_.smooth_sigma, 1) : u; };
-  torch::Tensor off_final, loss_before, loss_after;                               // () each
-  {
-    // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
-    torch::NoGradGuard no_grad;
-    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg_.delta, cfg_.capsule_margin, cfg_.lambda_velocity, cfg_.velocity_margin});
-    auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
-    torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg_.lr));
-    loss_before = loss(ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
-    for (int64_t i = 0; i < cfg_.iters; ++i) {
-      // d S(G(push + var·hc)) / d var = hc · G^T(∇S), G symmetric (up to the replicated edges).
-      var.mutable_grad() = G(objective.grad(G(push + var * hc))) * hc;
-      opt.step();
-    }
-    off_final = G(push + var.detach() * hc);
-    loss_after = loss(ja, jb + off_final.unsqueeze(-2), loss_frames, caps);
-  }
+  // The optimisation itself reads nothing back: on CUDA it is replayed from a captured graph.
+  const TensorList in{ja, jb, colliding, pen.depth_per_frame};
+  const TensorList res = cfg_.cuda_graph && x0.is_cuda() ? graphed_optimiser(cfg_, caps, graph_status_)(in)
+                                                         : optimise(cfg_, caps, in);
+  const auto& off_final = res[0];
+  const auto& loss_before = res[1];
+  const auto& loss_after = res[2];
   auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
   auto delta = offset_delta(off_final, /*rigid=*/true);                          // (B, T, 262)
   if (!edit_velocity) delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();

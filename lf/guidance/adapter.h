@@ -11,9 +11,11 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "lf/core/cuda_graph.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/motion/capsule.h"
 #include "lf/guidance/config.h"
@@ -43,6 +45,8 @@ class Adapter : public lf::diffusion::StepHook {
   /// the follower's velocity channels follow the offset (else only its positions move).
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
+  /// Captures / replays / failure of the CUDA graph its optimisation ran in (null before a CUDA pass).
+  const GraphStatus* graph_status() const { return graph_status_.get(); }
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
   const std::vector<StepStats>& stats() const { return stats_; }
   void clear_stats() { stats_.clear(); }
@@ -61,6 +65,7 @@ class Adapter : public lf::diffusion::StepHook {
   mutable std::optional<torch::Device> device_;
   mutable std::optional<lf::motion::Normalizer> norm_d_;
   mutable std::optional<motion::CapsuleSet> caps_d_;
+  mutable std::shared_ptr<GraphStatus> graph_status_;  ///< of the shared graphed optimiser (CUDA)
 };
 
 }  // namespace lf::guidance

@@ -129,6 +129,8 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
           {"the follower's velocity channels follow its offset at every run, or only at the final step", {},
            {"every", "final"}});
   v.field("carry_edit", carry_edit, {"as pace.carry_edit: the follower's x0 edit also moves x_t by sqrt(abar) times it"});
+  v.field("cuda_graph", cuda_graph,
+          {"CUDA: replay the optimiser loop from one captured graph (same numbers, one launch per pass instead of one per operation)"});
   v.group("capsules", capsules, "body capsules of the collision test");
 }
 

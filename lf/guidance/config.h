@@ -60,6 +60,7 @@ struct AdapterConfig : lf::Config {
   int64_t dilate_frames = 10;              ///< frames = all: the loss also counts frames this close to a collision
   std::string edit_velocity = "every";     ///< the follower's velocity channels follow its offset at "every" run or only the "final" step
   bool carry_edit = true;                  ///< as pace.carry_edit, for the follower's edit
+  bool cuda_graph = true;                  ///< CUDA: the optimiser loop replays one captured graph
   motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;

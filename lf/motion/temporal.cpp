@@ -2,17 +2,37 @@
 #include "lf/motion/temporal.h"
 
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
+#include <tuple>
 
 #include "lf/core/error.h"
 
 namespace lf::motion {
 namespace {
 
+constexpr size_t kMaxCachedKernels = 64;  // distinct (sigma, dtype, device) in one process: a handful
+
+/// The normalised Gaussian taps (2r+1) for sigma, in opts' dtype on opts' device. Built in float64
+/// on the CPU once per (sigma, dtype, device) and cached: a host-to-device copy in every call would
+/// wait for the device's queue (the adapter filters twice per optimiser iteration) and cannot be
+/// captured in a CUDA graph.
 torch::Tensor kernel(double sigma, const torch::TensorOptions& opts, int64_t* radius) {
   *radius = static_cast<int64_t>(std::ceil(kGaussianRadiusSigmas * sigma));
+  const auto key = std::make_tuple(sigma, static_cast<int>(opts.dtype().toScalarType()), opts.device().str());
+  static std::mutex mu;
+  // Never destroyed: freeing CUDA tensors from a static destructor can run after CUDA's teardown.
+  static auto* cache = new std::map<std::tuple<double, int, std::string>, torch::Tensor>();
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache->find(key);
+  if (it != cache->end()) return it->second;
+  c10::InferenceMode normal_tensor(false);  // a cached tensor may later meet autograd
   auto k = torch::arange(-*radius, *radius + 1, torch::TensorOptions().dtype(torch::kFloat64));
   k = torch::exp(-0.5 * (k / sigma).pow(2));
-  return (k / k.sum()).to(opts);  // (2r+1)
+  auto taps = (k / k.sum()).to(opts);  // (2r+1)
+  if (cache->size() < kMaxCachedKernels) cache->emplace(key, taps);
+  return taps;
 }
 
 }  // namespace

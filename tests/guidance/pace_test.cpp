@@ -364,5 +364,37 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   }
 }
 
+TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
+  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto x0 = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  const torch::Device cuda(torch::kCUDA, 0);
+  AdapterConfig eager_cfg;
+  eager_cfg.cuda_graph = false;
+  AdapterResult re, rc, rg;
+  auto cpu = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rc);
+  auto eager = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0.to(cuda), &re).cpu();
+  Adapter graphed(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  for (int pass = 0; pass < 3; ++pass) {  // capture, then replays
+    auto g = graphed.adapt(x0.to(cuda), &rg).cpu();
+    EXPECT_LT((g - eager).abs().max().item<double>(), 1e-5) << "pass " << pass;
+    EXPECT_EQ(rg.collision_frames_after, re.collision_frames_after);
+    EXPECT_NEAR(rg.loss_after, re.loss_after, 1e-4 * std::max(1.0, re.loss_after));
+  }
+  ASSERT_NE(graphed.graph_status(), nullptr);
+  if (lf::cuda_graphs_built()) {
+    EXPECT_TRUE(graphed.graph_status()->failure.empty()) << graphed.graph_status()->failure;
+    EXPECT_GE(graphed.graph_status()->replays, 3);
+  }
+  // CUDA = CPU up to float32 summation order.
+  EXPECT_LT((eager - cpu).abs().max().item<double>(), 1e-3);
+  EXPECT_EQ(re.collision_frames_after, rc.collision_frames_after);
+}
+
 }  // namespace
 }  // namespace lf::guidance
