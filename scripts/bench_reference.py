@@ -7,8 +7,11 @@ exact-GELU FFN, 8 cooperative blocks of width 1024 shared by both persons — wi
 and times one call at the classifier-free-guidance batch (2 x batch) under torch.no_grad().
 
     python3 scripts/bench_reference.py [--device cpu|cuda] [--threads 2] [--frames 210] [--iters 3] [--layers 8] [--latent 1024]
+                                       [--batch 1] [--tf32 0|1] [--sample-steps 0] [--samples 3]
 
-Prints one JSON line: {"torch": ..., "threads": ..., "denoiser_call_s": median}.
+With --sample-steps N also times a whole DDIM-N sample (eta 0, CFG 3.5 on the doubled batch, the
+x0-parameterised update of guided-diffusion), median of --samples after one warm-up.
+Prints one JSON line: {"torch": ..., "threads": ..., "denoiser_call_s": median, ["sample_s", "samples_per_s"]}.
 """
 import argparse
 import json
@@ -85,7 +88,11 @@ def main():
     ap.add_argument("--heads", type=int, default=8)
     ap.add_argument("--ff", type=int, default=2048)
     ap.add_argument("--device", default="cpu", help="cpu or cuda")
+    ap.add_argument("--tf32", type=int, default=0, help="1: float32 matmuls may use TF32 (CUDA)")
+    ap.add_argument("--sample-steps", type=int, default=0)
+    ap.add_argument("--samples", type=int, default=3)
     a = ap.parse_args()
+    torch.backends.cuda.matmul.allow_tf32 = bool(a.tf32)
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
     dev = torch.device(a.device)
@@ -103,8 +110,33 @@ def main():
             if i:  # first call is warm-up
                 times.append(time.perf_counter() - t0)
     times.sort()
-    print(json.dumps({"torch": torch.__version__, "device": str(dev), "threads": a.threads, "frames": a.frames, "cfg_batch": B,
-                      "denoiser_call_s": times[len(times) // 2]}))
+    out = {"torch": torch.__version__, "device": str(dev), "threads": a.threads, "frames": a.frames, "cfg_batch": B,
+           "tf32": a.tf32, "denoiser_call_s": times[len(times) // 2]}
+    if a.sample_steps > 0:
+        betas = torch.linspace(1e-4, 0.02, 1000, dtype=torch.float64)  # the timing does not depend on the schedule
+        abar = torch.cumprod(1 - betas, 0)
+        steps = list(range(0, 1000, 1000 // a.sample_steps))[::-1]
+        cond = torch.cat([c[: a.batch], torch.zeros_like(c[: a.batch])])
+        secs = []
+        with torch.no_grad():
+            for i in range(a.samples + 1):
+                xt = torch.randn(a.batch, a.frames, 524, device=dev)
+                sync()
+                t0 = time.perf_counter()
+                for j, k in enumerate(steps):
+                    tt = torch.full((2 * a.batch,), k, device=dev)
+                    o = net(torch.cat([xt, xt]), tt, cond)
+                    x0 = 3.5 * o[: a.batch] + (1 - 3.5) * o[a.batch:]
+                    ab = float(abar[k]); abp = float(abar[steps[j + 1]]) if j + 1 < len(steps) else 1.0
+                    eps = (xt / math.sqrt(ab) - x0) / math.sqrt(1 / ab - 1)
+                    xt = x0 * math.sqrt(abp) + math.sqrt(1 - abp) * eps
+                sync()
+                if i:
+                    secs.append(time.perf_counter() - t0)
+        secs.sort()
+        out.update({"sample_steps": a.sample_steps, "batch": a.batch, "sample_s": secs[len(secs) // 2],
+                    "samples_per_s": a.batch / secs[len(secs) // 2]})
+    print(json.dumps(out))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/gpu_check.sh — build and test lf against the libtorch inside the machine's PyTorch wheel
-# (CUDA), then check CPU/CUDA agreement and benchmark on the GPU. Used on the GPU machine
+# (CUDA), then check CPU/CUDA agreement and run the speed sweep (scripts/gpu_bench.sh) on the GPU. Used on the GPU machine
 # (docs/building.md); needs a folder with the shared goldens/data: LF_SHARED_DIR (default ../shared).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -35,10 +35,6 @@ for kind in text guided; do
 done
 for dev in cpu cuda; do echo "$dev guided: $(grep -o '"avg_err_m": [^,]*' "$B/gen_${dev}_guided/report.json" | head -1)"; done
 [ "${LF_GPU_BENCH:-1}" = 1 ] || exit 0
-echo "== bench (full-size InterGen, random weights)"
-STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
-"$B/apps/bench/lf_bench" --device cuda --iters 10 --sample-steps 50 --guidance 1 --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy"
-"$B/apps/bench/lf_bench" --device cuda --iters 5 --batch 8
-echo "== PyTorch baseline on the same GPU (scripts/bench_reference.py)"
-"$LF_PYTHON" scripts/bench_reference.py --device cuda --iters 10
-"$LF_PYTHON" scripts/bench_reference.py --device cuda --iters 5 --batch 8
+# The speed sweep (every inference switch one at a time, guided variants, batch 1 and 64, the
+# PyTorch reference on the same card): scripts/gpu_bench.sh, reusing this build.
+LF_REBUILD=0 LF_GPU_BUILD="$B" OUT="$OUT" bash scripts/gpu_bench.sh

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# scripts/gpu_bench.sh — the issue-15 speed sweep on one GPU, in one call: builds lf_bench against
+# the wheel's libtorch, then measures every inference switch one at a time (batch 1: matmul
+# attention fp32 -> + TF32 -> + fused attention -> + CUDA graph -> fast bf16; batch 64: exact+TF32
+# and fast) for the unguided sample and the guided variants, next to the PyTorch reference
+# (scripts/bench_reference.py) on the same card. Writes JSON lines and Markdown tables to $OUT
+# (default build-gpu/out). Needs LF_SHARED_DIR with data/stats/interhuman_262.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+export LF_SHARED_DIR="${LF_SHARED_DIR:-$(cd ../shared && pwd)}"
+PY="${LF_PYTHON:-$(command -v python3)}"
+B="${LF_GPU_BUILD:-build-gpu}"
+OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
+SAMPLES="${LF_BENCH_SAMPLES:-10}"; SAMPLES64="${LF_BENCH_SAMPLES64:-3}"
+CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)"
+echo "== card: $CARD; $(nproc) cores"
+if [ ! -x "$B/apps/bench/lf_bench" ] || [ "${LF_REBUILD:-1}" = 1 ]; then
+  PREFIX="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')"
+  cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
+    -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF -DLF_BUILD_TESTS="${LF_BUILD_TESTS:-OFF}" > "$OUT/configure.log" 2>&1 \
+    || { tail -30 "$OUT/configure.log"; exit 1; }
+  grep -E "^-- lf:" "$OUT/configure.log"
+  T0=$SECONDS
+  TARGETS=(lf_bench); [ "${LF_BUILD_TESTS:-OFF}" = ON ] && TARGETS+=(lf_inference_tests lf_pace_tests)
+  cmake --build "$B" -j"$(nproc)" --target "${TARGETS[@]}" > "$OUT/build_bench.log" 2>&1 || { grep -E "error" -A3 "$OUT/build_bench.log" | head -40; exit 1; }
+  echo "== ${TARGETS[*]} built in $((SECONDS - T0)) s"
+fi
+if [ -x "$B/tests/experiment/lf_inference_tests" ] && [ "${LF_BENCH_TESTS:-1}" = 1 ]; then
+  echo "== the CUDA tests of the inference modes and the graphed adapter"
+  "$B/tests/experiment/lf_inference_tests" 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|capture" | head -30
+  "$B/tests/guidance/lf_pace_tests" --gtest_filter='AdapterTest.*' 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|capture" | head -30
+fi
+STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
+bench() {  # bench NAME FLAGS...
+  local name=$1; shift
+  echo "== $name: $*"
+  timeout "${LF_BENCH_TIMEOUT:-150}" "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" \
+    --std "$STATS/global_std.npy" --sample-steps 50 --iters 10 --deviation 1 --markdown "$OUT/$name.md" "$@" | tee -a "$OUT/bench.jsonl"
+  [ -f "$OUT/$name.md" ] && cat "$OUT/$name.md"
+}
+ALL=unguided,pace,adapter,both
+bench b1_fp32_matmul   --samples "$SAMPLES" --precision exact --tf32 0 --attention matmul --cuda-graph 0 --variants unguided,both
+bench b1_tf32_matmul   --samples "$SAMPLES" --precision exact --tf32 1 --attention matmul --cuda-graph 0 --variants unguided
+bench b1_tf32_sdpa     --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 0 --variants unguided
+bench b1_exact_graph   --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 1 --variants $ALL
+bench b1_fp32_graph    --samples "$SAMPLES" --precision exact --tf32 0 --attention fused  --cuda-graph 1 --variants unguided,both
+bench b1_fast_nograph  --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 0 --variants unguided
+bench b1_fast_graph    --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 1 --variants $ALL --breakdown 1
+bench b64_fast_graph   --samples "$SAMPLES64" --batch 64 --iters 3 --precision fast --attention fused --cuda-graph 1 --variants $ALL
+bench b64_exact_graph  --samples "$SAMPLES64" --batch 64 --iters 3 --precision exact --tf32 1 --attention fused --cuda-graph 1 --variants unguided,both
+echo "== PyTorch reference (scripts/bench_reference.py, eager, same card)"
+for args in "--batch 1 --tf32 0 --samples 5" "--batch 1 --tf32 1 --samples 5" "--batch 64 --tf32 1 --samples 2 --iters 3"; do
+  timeout 150 "$PY" scripts/bench_reference.py --device cuda --sample-steps 50 $args | tee -a "$OUT/reference.jsonl"
+done
