@@ -7,12 +7,14 @@
 #include <filesystem>
 
 #include "lf/core/error.h"
+#include "lf/core/strings.h"
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/schedule.h"
 #include "lf/experiment/pipeline.h"
 #include "lf/io/json.h"
 #include "lf/io/atomic_file.h"
 #include "lf/io/npy.h"
+#include "lf/io/sha256.h"
 #include "lf/io/yaml_doc.h"
 #include "lf/motion/normalizer.h"
 #include "lf/motion/preprocess.h"
@@ -31,6 +33,7 @@ constexpr double kTolForward = 1e-4;  // text condition, one denoiser call
 constexpr double kTolDdim = 1e-3;     // the 50-step DDIM + CFG output
 constexpr double kTolSchedule = 1e-12;
 constexpr double kTolMotion = 1e-5;
+constexpr size_t kSha256HexChars = 64;
 
 CaseResult compare(const std::string& name, const torch::Tensor& a, const torch::Tensor& b, double tol) {
   CaseResult c;
@@ -142,6 +145,44 @@ std::string convert_checkpoint(const fs::path& ckpt, const VerifyOptions& opt, c
   int rc = std::system(cmd.c_str());
   LF_CHECK(rc == 0 && fs::exists(out), "{}: conversion failed (command: {})", ckpt.string(), cmd);
   return out.string();
+}
+
+/// Every file the set's SHA256SUMS lists must be there with its digest: a missing or damaged
+/// golden file is a failed case, never a silently skipped one (the cases below run only for the
+/// files that exist). One case per problem file, then one for the whole list.
+void run_file_cases(Runner& r, const fs::path& dir) {
+  CaseResult all;
+  all.name = "golden_files";
+  const fs::path sums = dir / "SHA256SUMS";
+  if (!fs::exists(sums)) {
+    all.note = "no SHA256SUMS: the set's file list is unknown, so a missing file cannot be told from a case it lacks";
+    r.add(all);
+    return;
+  }
+  int64_t listed = 0, good = 0;
+  for (const auto& raw : read_lines(sums)) {
+    const auto line = trim(raw);
+    if (line.empty()) continue;
+    ++listed;
+    const auto sp = line.find_first_of(" \t");
+    LF_CHECK(sp == kSha256HexChars && line.size() > sp + 1, "{}: line {} is not '<sha256>  <file>'", sums.string(), listed);
+    std::string name = trim(line.substr(sp + 1));
+    if (!name.empty() && name.front() == '*') name.erase(0, 1);  // sha256sum's binary-mode marker
+    CaseResult c;
+    c.name = "file " + name;
+    if (!fs::exists(dir / name)) {
+      c.note = "listed in SHA256SUMS but missing (an incomplete download or copy)";
+    } else if (io::sha256_file((dir / name).string()) != line.substr(0, sp)) {
+      c.note = "its SHA-256 differs from SHA256SUMS (a damaged or edited file)";
+    } else {
+      ++good;
+      continue;
+    }
+    r.add(c);
+  }
+  all.passed = good == listed && listed > 0;
+  all.note = fmt::format("{}/{} listed files present with their SHA-256", good, listed);
+  r.add(all);
 }
 
 void run_schedule_cases(Runner& r, const diffusion::DiffusionConfig& d) {
@@ -274,6 +315,7 @@ std::vector<CaseResult> verify_reference(const std::string& dir_s, const VerifyO
   LF_CHECK(fs::exists(dir / "config.yaml"), "{}: no config.yaml (expected the golden-set format)", dir_s);
   auto y = io::YamlDoc::load((dir / "config.yaml").string());
   Runner r(dir, opt);
+  run_file_cases(r, dir);
 
   auto d = diffusion_config(y);
   run_schedule_cases(r, d);

@@ -78,7 +78,7 @@ TEST(Cli, VerifyReferenceFailsOnACorruptedGoldenAndOnAnEmptyDir) {
   lf::test::TempDir tmp;
   fs::path d = fs::path(tmp.path()) / "g";
   fs::create_directories(d);
-  for (const char* f : {"config.yaml", "checkpoint.ckpt", "den_x.npy", "den_t.npy", "den_cond.npy",
+  for (const char* f : {"config.yaml", "SHA256SUMS", "checkpoint.ckpt", "den_x.npy", "den_t.npy", "den_cond.npy",
                         "den_out_nomask.npy", "schedule_betas.npy"})
     fs::copy_file(fs::path(golden()) / f, d / f);
   auto out = lf::io::read_npy((d / "den_out_nomask.npy").string());
@@ -87,14 +87,21 @@ TEST(Cli, VerifyReferenceFailsOnACorruptedGoldenAndOnAnEmptyDir) {
   RunResult r = run("verify-reference " + d.string());
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex("denoiser_nomask +max_abs 1\\.0\\d*e-02 .* FAIL"))) << r.out;
-  EXPECT_NE(r.out.find("1 passed, 1 failed"), std::string::npos) << r.out;  // schedule_betas passes
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\\nschedule_betas +max_abs .* PASS"))) << r.out;
+  // The edited file fails its checksum; every listed file that was not copied is a failed case.
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("file den_out_nomask.npy .* FAIL  its SHA-256 differs"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("file clip_out.npy .* FAIL  listed in SHA256SUMS but missing"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("file ddim_out.npy .* FAIL  listed in SHA256SUMS but missing"))) << r.out;
+  EXPECT_FALSE(std::regex_search(r.out, std::regex("file den_x.npy "))) << r.out;  // intact: no line of its own
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("golden_files .* FAIL  6/\\d+ listed files present"))) << r.out;
 
   fs::path empty = fs::path(tmp.path()) / "empty";
   fs::create_directories(empty);
   fs::copy_file(fs::path(golden()) / "config.yaml", empty / "config.yaml");
   RunResult e = run("verify-reference " + empty.string());
   EXPECT_EQ(e.code, 1) << e.out;
-  EXPECT_NE(e.out.find("0 passed, 0 failed"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("0 passed, 1 failed"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("no SHA256SUMS"), std::string::npos) << e.out;
 }
 
 TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {

@@ -1,4 +1,4 @@
-lf_add_test(lf_io_tests SOURCES npy_test.cpp yaml_config_test.cpp DEPS lf::io LABELS unit)
+lf_add_test(lf_io_tests SOURCES npy_test.cpp sha256_test.cpp yaml_config_test.cpp DEPS lf::io LABELS unit)
 lf_add_test(lf_bvh_tests SOURCES bvh_test.cpp DEPS lf::io LABELS unit)
 lf_add_test(lf_archive_tests SOURCES archive_test.cpp DEPS lf::io ZLIB::ZLIB LABELS data)
 include(${PROJECT_SOURCE_DIR}/tests/model/find_python_torch.cmake)
