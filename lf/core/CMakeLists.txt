@@ -4,3 +4,13 @@ lf_add_library(core
   PRIVATE_DEPS lf_torch_cuda)
 # The CUDA headers stay in this one source (not in a unity batch with the others).
 set_source_files_properties(cuda_graph.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+
+# The git commit the build is made from, refreshed at every build (lf::git_commit()).
+set(LF_GIT_VERSION_H ${PROJECT_BINARY_DIR}/generated/lf_git_version.h)
+add_custom_target(lf_git_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${LF_GIT_VERSION_H} -P ${PROJECT_SOURCE_DIR}/third_party/git_version.cmake
+  BYPRODUCTS ${LF_GIT_VERSION_H}
+  COMMENT "lf: git commit for reports")
+add_dependencies(lf_core lf_git_version)
+target_include_directories(lf_core PRIVATE ${PROJECT_BINARY_DIR}/generated)
+set_source_files_properties(shapes.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -4,6 +4,7 @@
 #include <torch/version.h>
 
 #include "lf/core/error.h"
+#include "lf_git_version.h"  // generated at build time (lf/core/CMakeLists.txt)
 
 #ifndef LF_VERSION
 #define LF_VERSION "0.0.0"
@@ -28,6 +29,8 @@ std::string version_string() {
   return fmt::format("lf {} (libtorch {}, {})", LF_VERSION, TORCH_VERSION,
                      torch::cuda::is_available() ? "cuda" : "cpu");
 }
+
+std::string git_commit() { return LF_GIT_COMMIT; }
 
 std::string shape_of(const torch::Tensor& t) {
   return t.defined() ? detail::shape_str(t.sizes().vec()) : std::string("an undefined tensor");

@@ -22,4 +22,8 @@ void check_last_dim(const torch::Tensor& x, int64_t n, const char* what);
 /// "lf <version> (libtorch <x.y.z>, <cpu|cuda>)".
 std::string version_string();
 
+/// The git commit the binary was built from ("<sha>", "<sha>+dirty" when tracked files had local
+/// changes, "unknown" outside a checkout), for reports.
+std::string git_commit();
+
 }  // namespace lf

@@ -66,6 +66,7 @@ io::Json versions_json() {
   io::Json v = io::Json::object();
   v.set("lf", version_string());
   v.set("libtorch", TORCH_VERSION);
+  v.set("git_commit", git_commit());
   v.set("cuda_available", torch::cuda::is_available());
   return v;
 }
@@ -125,6 +126,11 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   GenerateResult r;
   r.seconds_load = seconds_load_;
   r.targets = targets;
+  r.device = pipe_->device().str();
+  const auto& plan = pipe_->inference();
+  r.inference = fmt::format("{}{}{}{}", plan.compute_dtype == torch::kBFloat16 ? "fast" : "exact",
+                            plan.tf32 ? "+tf32" : "", plan.fused_attention ? "+fused_attention" : "",
+                            plan.cuda_graph ? "+cuda_graph" : "");
   r.notes = notes_;
   std::vector<std::string> unknown;
   std::string listed;
@@ -253,6 +259,9 @@ void write_generation(const std::string& out_dir, GenerateConfig& cfg, const Gen
     if (!r.notes.empty()) report.set("notes", io::Json::array_of(r.notes));
     if (!r.metrics.is_null()) report.set("metrics", r.metrics);
     report.set("versions", versions_json());
+    report.set("device", r.device);
+    report.set("threads", static_cast<int64_t>(torch::get_num_threads()));
+    report.set("inference", r.inference);
     report.set("config", config_to_json(cfg));
     for (const auto& kv : extra_report.is_object() ? extra_report.as_object() : io::Json::Object{})
       report.set(kv.first, kv.second);

@@ -70,6 +70,8 @@ struct GenerateResult {
   std::vector<guidance::StepStats> guidance_steps;    ///< the guidance terms' per-step records
   std::vector<std::string> notes;                     ///< things the run decided (e.g. a term skipped)
   io::Json metrics;                                   ///< generation_metrics + "guidance"
+  std::string device;                                 ///< where it ran ("cpu", "cuda:0")
+  std::string inference;                              ///< the mode that ran, e.g. "fast+fused_attention+cuda_graph"
   double seconds_load = 0, seconds_text = 0, seconds_sample = 0;
 };
 

@@ -124,6 +124,14 @@ TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {
   EXPECT_EQ(rep.at("timings").at("steps").as_int(), 5);
   EXPECT_EQ(rep.at("config").at("diffusion").at("strategy").as_string(), "ddim5");
   EXPECT_TRUE(rep.at("versions").contains("libtorch"));
+  // Provenance: the commit the binary was built from (a 40-hex sha, "+dirty" allowed), the device,
+  // the threads and the inference mode that ran.
+  EXPECT_TRUE(std::regex_match(rep.at("versions").at("git_commit").as_string(),
+                               std::regex("[0-9a-f]{40}(\\+dirty)?|unknown")))
+      << rep.at("versions").at("git_commit").as_string();
+  EXPECT_EQ(rep.at("device").as_string(), "cpu");
+  EXPECT_GE(rep.at("threads").as_int(), 1);
+  EXPECT_EQ(rep.at("inference").as_string(), "exact");
   // The resolved config reproduces the run bit for bit.
   std::string out2 = tmp.file("run2");
   RunResult r2 = run("generate --config " + out + "/config.yaml --quiet --out " + out2);
