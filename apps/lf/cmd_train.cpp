@@ -6,6 +6,7 @@
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/progress.h"
 #include "lf/data/interhuman.h"
 #include "lf/experiment/pipeline.h"
@@ -107,6 +108,12 @@ int cmd_train(int argc, char** argv) {
     return true;
   });
   bar.finish(fmt::format("loss {:.4g}", result.losses.empty() ? 0.0 : result.losses.back()));
+  if (result.interrupted) {
+    std::fprintf(stderr, "lf train: interrupted at step %lld of %lld; kept %s; resume with --set resume=%s\n",
+                 static_cast<long long>(result.last_step), static_cast<long long>(cfg.steps),
+                 result.final_checkpoint.c_str(), result.final_checkpoint.c_str());
+    return lf::kExitInterrupted;
+  }
   if (result.stopped_by_time_limit)
     std::fprintf(stderr, "lf train: warning: time_limit_s = %g reached at step %lld of %lld; the learning rate had not "
                  "finished its schedule\n", cfg.time_limit_s, static_cast<long long>(result.last_step),

@@ -7,6 +7,7 @@
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/log.h"
 #include "lf/core/shapes.h"
 
@@ -56,11 +57,16 @@ int main(int argc, char** argv) {
       std::printf("%s\n", lf::version_string().c_str());
       return lf::cli::kExitOk;
     }
+    // Ctrl-C / SIGTERM: long commands stop at their next safe point and say how to resume.
+    if (cmd == "train" || cmd == "ablate" || cmd == "eval") lf::install_stop_handlers();
     for (const auto& c : kCommands)
       if (cmd == c.name) return c.fn(argc, argv);
     std::fprintf(stderr, "lf: unknown command '%s'\n", cmd.c_str());
     usage(stderr);
     return lf::cli::kExitUserError;
+  } catch (const lf::Interrupted& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return lf::kExitInterrupted;
   } catch (const lf::Error& e) {
     std::fprintf(stderr, "lf: error: %s\n", e.what());
     return lf::cli::kExitUserError;

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/strings.h"
 #include "lf/core/timer.h"
 #include "lf/experiment/evaluate.h"
@@ -297,6 +298,9 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
     std::map<std::string, std::vector<double>> vals;
     Timer timer;
     const bool reused = load_cell(dir / "cell.json", c, seeds, &vals);
+    if (!reused && stop_requested())  // every finished cell is on disk (cell.json written last)
+      throw Interrupted(fmt::format("lf ablate: interrupted after {} of {} cells; run the same command again to "
+                                    "resume (finished cells are reused)", i, r.cells.size()));
     if (!reused && eval_kind) {
       fs::create_directories(dir);
       io::save_config((dir / "config.yaml").string(), eval_cfgs[i]);

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
 #include "lf/core/timer.h"
@@ -228,6 +229,10 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
             ++timed;
             ++res.cached;
           } else {
+            if (stop_requested())  // every finished item is cached (its .seconds file written last)
+              throw Interrupted(fmt::format("lf eval: interrupted at {} item {} of {} (replication {}); run the same "
+                                            "command again to resume (cached items are reused)",
+                                            method, i + 1, n, r + 1));
             const uint64_t s = mix(mix(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)),
                                    static_cast<uint64_t>(i));
             auto g = make_generator(s);

@@ -15,6 +15,7 @@
 
 #include "lf/core/constants.h"
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/random.h"
 #include "lf/diffusion/schedule.h"
 #include "lf/io/checkpoint.h"
@@ -445,6 +446,14 @@ TrainResult Trainer::run(const StepCallback& cb) {
           << (st.validated ? fmt::format("{:.8g}", st.val_total) : std::string()) << ","
           << fmt::format("{:.4g}", st.samples_per_s) << "," << fmt::format("{:.3f}", st.elapsed_s) << "\n";
       csv.flush();
+    }
+    if (stop_requested()) {  // a resumable checkpoint of this step, not "final"
+      if (st.checkpoint.empty()) st.checkpoint = save_checkpoint(fmt::format("ckpt_{}", st.step));
+      res.interrupted = true;
+      res.last_step = s.step;
+      res.final_checkpoint = st.checkpoint;
+      res.seconds = now_s() - start;
+      return res;
     }
     if (cb && !cb(st)) break;
     if (s.cfg.time_limit_s > 0 && st.elapsed_s >= s.cfg.time_limit_s) {

@@ -126,6 +126,8 @@ struct TrainResult {
   std::vector<double> losses;   ///< total loss per step of this run
   std::vector<std::pair<int64_t, double>> val_losses;
   bool stopped_by_time_limit = false;  ///< time_limit_s ended the run before `steps`
+  bool interrupted = false;     ///< a stop was requested (lf/core/interrupt.h): final_checkpoint is
+                                ///< the resumable ckpt_<last_step>.pt (resume: it), not final.pt
 };
 
 /// lr of step s (0-based) of `steps`: lr * cosine factor * warm-up factor.

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <regex>
 
+#include <fmt/format.h>
+
 #include "lf/io/bvh.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
@@ -278,6 +280,38 @@ TEST(Cli, AblateRunsEveryCellResumesAndRejectsAnotherGrid) {
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("ablation cell c01 (guidance.pace.mode=sideways)"), std::string::npos) << bad.out;
   EXPECT_FALSE(fs::exists(tmp.file("never")));
+}
+
+TEST(Cli, AblateStopsCleanlyOnSigtermAndTheRerunResumes) {
+  lf::test::TempDir tmp;
+  const std::string cfg = tmp.file("a.yaml"), out = tmp.file("abl");
+  std::ofstream(cfg) << "base: " << source_path("configs/generate/tiny.yaml") << "\nset:\n"
+                     << "  - assets.checkpoint=" << converted_tiny() << "\n  - length=24\n  - diffusion.strategy=ddim10\n"
+                     << "grid: [\"guidance.pace.opt_lr = 0.1 | 0.2 | 0.3 | 0.4 | 0.5 | 0.6\"]\nseeds: [0]\n";
+  // Start it, wait until the first cell is on disk, send SIGTERM, report the exit status.
+  const std::string cmd = "sh -c '" + std::string(LF_CLI_PATH) + " ablate --config " + cfg + " --out " + out +
+                          " > " + tmp.file("log") + " 2>&1 & p=$!; i=0; while [ ! -f " + out +
+                          "/cells/c00/cell.json ] && [ $i -lt 600 ]; do sleep 0.1; i=$((i+1)); done; kill -TERM $p; "
+                          "wait $p; echo $?'";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[64] = {0};
+  ASSERT_NE(fgets(buf, sizeof buf, p), nullptr);
+  pclose(p);
+  std::ifstream log_in(tmp.file("log"));
+  const std::string log((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(std::stoi(buf), 130) << log;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, std::regex("interrupted after (\\d) of 6 cells; run the same command again"))) << log;
+  const int done = std::stoi(m[1]);
+  EXPECT_GE(done, 1);
+  EXPECT_LT(done, 6);
+  EXPECT_FALSE(fs::exists(out + "/results.json"));  // tables only from a complete run
+  for (int c = 0; c < done; ++c) EXPECT_TRUE(fs::exists(out + fmt::format("/cells/c{:02d}/cell.json", c)));
+  RunResult again = run("ablate --config " + cfg + " --out " + out);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find(fmt::format("6 cells ({} resumed)", done)), std::string::npos) << again.out;
+  EXPECT_TRUE(fs::exists(out + "/results.json"));
 }
 
 TEST(Cli, RenderAndExportAGuidedGeneration) {

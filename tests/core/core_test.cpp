@@ -133,3 +133,24 @@ TEST(Progress, PlainModeWritesLinesSilentWritesNothing) {
 }
 
 }  // namespace
+
+// ---- lf/core/interrupt.h ---------------------------------------------------------------------
+
+#include <csignal>
+
+#include "lf/core/interrupt.h"
+
+TEST(Interrupt, SigintAndSigtermSetTheStopFlagInsteadOfEndingTheProcess) {
+  lf::clear_stop();
+  lf::install_stop_handlers();
+  EXPECT_FALSE(lf::stop_requested());
+  std::raise(SIGINT);  // would end the test binary without the handler
+  EXPECT_TRUE(lf::stop_requested());
+  lf::clear_stop();
+  lf::install_stop_handlers();  // the first signal restored the default action; re-arm
+  std::raise(SIGTERM);
+  EXPECT_TRUE(lf::stop_requested());
+  lf::clear_stop();
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "lf/core/error.h"
+#include "lf/core/interrupt.h"
 #include "lf/core/random.h"
 #include "lf/io/checkpoint.h"
 #include "lf/io/npy.h"
@@ -121,6 +122,36 @@ TEST(Trainer, ResumeContinuesExactlyLikeAnUninterruptedRun) {
   EXPECT_TRUE(lf::io::load_state_dict(*fresh, lf::io::load_tensor_archive(a.out_dir + "/final.ema.pt"), true).ok());
   // Statistics are written next to the checkpoints and reused on resume.
   EXPECT_TRUE(torch::equal(lf::io::read_npy(a.out_dir + "/global_std.npy"), tb.normalizer().std()));
+}
+
+TEST(Trainer, AStopRequestKeepsAResumableCheckpointAndTheResumeMatchesAnUninterruptedRun) {
+  lf::test::TempDir dir;
+  auto a = tiny_config(dir, "a");
+  a.steps = 6;
+  tr::Trainer ta(a, tokenizer());
+  auto ra = ta.run();  // uninterrupted reference
+
+  auto b = a;
+  b.out_dir = dir.file("b");
+  tr::Trainer tb(b, tokenizer());
+  lf::clear_stop();
+  auto rb = tb.run([](const tr::TrainStats& st) {
+    if (st.step == 2) lf::request_stop();  // what SIGINT/SIGTERM do in lf train
+    return true;
+  });
+  lf::clear_stop();
+  EXPECT_TRUE(rb.interrupted);
+  EXPECT_EQ(rb.last_step, 3);  // the step after the request finished, then the loop stopped
+  EXPECT_EQ(rb.final_checkpoint, b.out_dir + "/ckpt_3.pt");
+  EXPECT_TRUE(fs::exists(b.out_dir + "/ckpt_3.pt"));
+  EXPECT_FALSE(fs::exists(b.out_dir + "/final.pt"));  // an interrupted run is not "final"
+  auto c = b;
+  c.resume = rb.final_checkpoint;
+  tr::Trainer tc(c, tokenizer());
+  auto rc = tc.run();
+  EXPECT_FALSE(rc.interrupted);
+  ASSERT_EQ(rc.losses.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(rc.losses[i], ra.losses[i + 3], 1e-6 * std::abs(ra.losses[i + 3]));
 }
 
 TEST(Trainer, FineTuneStartsFromTheGivenWeightsAndFrozenClipStaysFixed) {
