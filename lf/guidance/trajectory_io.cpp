@@ -82,7 +82,8 @@ Trajectory read_csv(const std::string& path, int64_t frames, double fps) {
   std::vector<std::vector<double>> pts, masks;
   std::vector<double> key;  // frame or t values
   for (size_t r = 1; r < lines.size(); ++r) {
-    const auto& [no, line] = lines[r];
+    const auto no = lines[r].first;  // not a structured binding: lambdas below capture it (C++17)
+    const auto& line = lines[r].second;
     const std::vector<std::string> cells = split(line, ",");
     LF_CHECK(cells.size() == header.size(), "{}:{}: expected {} comma-separated values ({}), got {}",
              path, no, header.size(), lines[0].second, cells.size());
