@@ -114,13 +114,8 @@ torch::Tensor InterGenPipeline::encode_tokens(const torch::Tensor& tokens) {
 
 model::InferencePlan InterGenPipeline::set_inference(const model::InferenceConfig& cfg) {
   cfg.validate();
-  auto state = [this] {
-    std::vector<torch::Tensor> v;
-    for (auto& p : net_->decoder->parameters()) v.push_back(p);
-    for (auto& b : net_->decoder->buffers()) v.push_back(b);
-    return v;
-  };
-  const bool to_fast = cfg.precision == "fast" && model::denoiser_dtype(net_) == torch::kFloat32;
+  auto state = [this] { return model::low_precision_parameters(net_); };
+  const bool to_fast = cfg.precision == "fast" && plan_.compute_dtype == torch::kFloat32;
   if (to_fast) {
     fp32_decoder_.clear();
     for (auto& t : state()) fp32_decoder_.push_back(t.detach().to(torch::kCPU, /*non_blocking=*/false, /*copy=*/true));

@@ -65,9 +65,10 @@ FFNImpl::FFNImpl(const BlockOptions& o) {
 }
 
 torch::Tensor FFNImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
-  auto hidden = torch::gelu(linear1(norm(x, emb)));  // (N, T, ff), exact erf GELU
+  // In linear1's dtype (bf16 in inference fast mode) up to linear2's output, which returns to x's.
+  auto hidden = torch::gelu(linear1(norm(x, emb).to(linear1->weight.scalar_type())));  // (N, T, ff), exact erf GELU
   if (is_training()) hidden = dropout(hidden);
-  return linear2(hidden);
+  return linear2(hidden.to(linear2->weight.scalar_type())).to(x.scalar_type());
 }
 
 TransformerBlockImpl::TransformerBlockImpl(const BlockOptions& o) {

@@ -2,6 +2,7 @@
 
 #include "lf/core/cuda_graph.h"
 #include "lf/core/error.h"
+#include "lf/model/blocks.h"
 
 namespace lf::model {
 
@@ -24,11 +25,27 @@ void InferenceConfig::validate() const {
 
 torch::ScalarType denoiser_dtype(InterGen& net) { return net->decoder->net->motion_embed->weight.scalar_type(); }
 
+std::vector<torch::Tensor> low_precision_parameters(InterGen& net) {
+  std::vector<torch::Tensor> out;
+  for (const auto& block : *net->decoder->net->blocks) {
+    auto* b = block->as<TransformerBlockImpl>();
+    for (auto* mha : {b->sa_block->attention.get(), b->ca_block->attention.get()})
+      for (auto& p : mha->parameters()) out.push_back(p);  // in_proj_weight/bias, out_proj.weight/bias
+    for (auto& p : b->ffn->linear1->parameters()) out.push_back(p);
+    for (auto& p : b->ffn->linear2->parameters()) out.push_back(p);
+  }
+  return out;
+}
+
 InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::Device device) {
   cfg.validate();
   InferencePlan plan;
-  plan.denoiser_dtype = cfg.precision == "fast" ? torch::kBFloat16 : torch::kFloat32;
-  net->decoder->to(plan.denoiser_dtype);
+  plan.compute_dtype = cfg.precision == "fast" ? torch::kBFloat16 : torch::kFloat32;
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : low_precision_parameters(net))
+      if (p.scalar_type() != plan.compute_dtype) p.set_data(p.data().to(plan.compute_dtype));
+  }
 
   const bool want_fused = cfg.attention != "matmul";
   plan.fused_attention = want_fused && lf::text::fused_attention_available();

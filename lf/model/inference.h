@@ -4,10 +4,11 @@
 // carries the flag).
 //
 //   precision exact  fp32 everywhere (the reference's numbers; TF32 only when `tf32` is on).
-//   precision fast   the denoiser (decoder.*) in bf16: weights and activations. The text path
-//                    (CLIP + clipTransEncoder, run once per prompt) stays fp32, and so do the
-//                    sampler's arithmetic, classifier-free guidance and the guidance terms: the
-//                    denoiser's input is cast to bf16 and its x0 back to fp32 (lf/experiment/pipeline).
+//   precision fast   the denoiser's matrix products in bf16: the attention projections, the
+//                    attention itself and the feed-forward layers (their weights are bf16 copies).
+//                    The residual stream, LayerNorms, AdaLN modulation (1 + scale rounds to 1/128
+//                    in bf16), embeddings and the output layer stay fp32, as do the text path (run
+//                    once per prompt), the sampler, classifier-free guidance and the guidance terms.
 //                    On CPUs with AVX512-BF16/AMX oneDNN runs these products several times faster.
 // Deviations from exact fp32 are measured in docs/benchmarks.md ("Inference modes").
 #pragma once
@@ -33,19 +34,22 @@ struct InferenceConfig : lf::Config {
 
 /// What apply_inference set up, and what the user should be told (printed by apps).
 struct InferencePlan {
-  torch::ScalarType denoiser_dtype = torch::kFloat32;  ///< the decoder's parameters
+  torch::ScalarType compute_dtype = torch::kFloat32;  ///< of the denoiser's matrix products
   bool fused_attention = false;
   bool tf32 = false;
   bool cuda_graph = false;          ///< requested and possible on this device and build
   std::vector<std::string> notes;   ///< e.g. "attention: fused requested, this libtorch has none"
 };
 
-/// Puts `net` (already on `device`) into the mode `cfg` asks for: casts the decoder to bf16 for
-/// `fast`, sets every attention module's kernel, and sets the process-wide TF32 switch on CUDA
+/// Puts `net` (already on `device`) into the mode `cfg` asks for: casts the denoiser's projection
+/// and feed-forward weights to bf16 for `fast` (back to fp32 for `exact`: values then carry bf16's
+/// rounding, which lf::experiment::InterGenPipeline::set_inference undoes from its fp32 copy), sets every attention module's kernel, and sets the process-wide TF32 switch on CUDA
 /// (it stays off for `tf32: false`, so a later exact run in the same process is fp32 again).
 InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::Device device);
 
-/// The dtype the denoiser's parameters have (what its input must be cast to).
+/// The dtype the denoiser takes and returns (fp32 in both modes).
 torch::ScalarType denoiser_dtype(InterGen& net);
+/// The denoiser parameters that fast mode keeps in bf16 (attention and feed-forward weights).
+std::vector<torch::Tensor> low_precision_parameters(InterGen& net);
 
 }  // namespace lf::model

@@ -35,13 +35,14 @@ torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const 
   LF_CHECK_SHAPE(kv, {query.size(0), -1, E}, "MultiheadAttention key/value");
   const int64_t B = query.size(0), Tq = query.size(1), Tk = kv.size(1);
 
-  torch::Tensor q, k, v;  // each (B, T, E)
+  torch::Tensor q, k, v;  // each (B, T, E), in the projection weights' dtype
+  const auto wt = in_proj_weight.scalar_type();
   if (query.is_same(kv)) {
-    auto qkv = torch::linear(query, in_proj_weight, in_proj_bias).chunk(3, -1);  // 3 x (B, Tq, E)
+    auto qkv = torch::linear(query.to(wt), in_proj_weight, in_proj_bias).chunk(3, -1);  // 3 x (B, Tq, E)
     q = qkv[0], k = qkv[1], v = qkv[2];
   } else {
-    q = torch::linear(query, in_proj_weight.narrow(0, 0, E), in_proj_bias.narrow(0, 0, E));
-    auto kvp = torch::linear(kv, in_proj_weight.narrow(0, E, 2 * E), in_proj_bias.narrow(0, E, 2 * E)).chunk(2, -1);
+    q = torch::linear(query.to(wt), in_proj_weight.narrow(0, 0, E), in_proj_bias.narrow(0, 0, E));
+    auto kvp = torch::linear(kv.to(wt), in_proj_weight.narrow(0, E, 2 * E), in_proj_bias.narrow(0, E, 2 * E)).chunk(2, -1);
     k = kvp[0], v = kvp[1];
   }
   // Heads: (B, H, T, hd); q scaled before the product, as torch.nn.functional.multi_head_attention_forward.
@@ -87,7 +88,8 @@ torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const 
     if (options.dropout() > 0 && is_training()) probs = torch::dropout(probs, options.dropout(), true);
     out = torch::matmul(probs, v);
   }
-  return out_proj(out.transpose(1, 2).reshape({B, Tq, E}));  // (B, Tq, E)
+  auto merged = out.transpose(1, 2).reshape({B, Tq, E}).to(out_proj->weight.scalar_type());  // (B, Tq, E)
+  return out_proj(merged).to(query.scalar_type());
 }
 
 // ---- CLIP text transformer -----------------------------------------------------------------------

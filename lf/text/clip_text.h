@@ -53,7 +53,8 @@ class MultiheadAttentionImpl : public torch::nn::Module {
 
   /// query (B, Tq, E); kv (B, Tk, E) (pass the same tensor for self-attention: one packed matmul);
   /// key_padding_mask (B, Tk) bool, true = ignore, or undefined; attn_mask (Tq, Tk) additive float,
-  /// or undefined. Returns (B, Tq, E).
+  /// or undefined. Returns (B, Tq, E) in the query's dtype. With bf16 projection weights (inference
+  /// fast mode) the projections and the attention run in bf16, the result is cast back.
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& kv,
                         const torch::Tensor& key_padding_mask = {}, const torch::Tensor& attn_mask = {});
 

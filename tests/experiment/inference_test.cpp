@@ -82,12 +82,19 @@ TEST_F(Inference, FastModeRunsTheDenoiserInBf16CloseToFp32ButNotEqual) {
   auto p = random_pipeline(torch::kCPU);
   const auto in = inputs(2);
   auto exact = run(*p, in, mode("exact", "matmul"));
-  EXPECT_EQ(lf::model::denoiser_dtype(p->net()), torch::kFloat32);
+  EXPECT_EQ(p->inference().compute_dtype, torch::kFloat32);
   auto fast = run(*p, in, mode("fast", "matmul"));
-  EXPECT_EQ(lf::model::denoiser_dtype(p->net()), torch::kBFloat16);
-  EXPECT_EQ(fast.scalar_type(), torch::kFloat32);  // the sampler's arithmetic stays fp32
-  // The text path is not converted: CLIP's weights stay fp32.
+  EXPECT_EQ(p->inference().compute_dtype, torch::kBFloat16);
+  auto& net = p->net()->decoder->net;
+  auto* block = net->blocks[0]->as<lf::model::TransformerBlockImpl>();
+  EXPECT_EQ(block->ffn->linear1->weight.scalar_type(), torch::kBFloat16);
+  EXPECT_EQ(block->sa_block->attention->in_proj_weight.scalar_type(), torch::kBFloat16);
+  // What stays fp32: the input/output layers, AdaLN, the text path; the result the sampler gets.
+  EXPECT_EQ(net->motion_embed->weight.scalar_type(), torch::kFloat32);
+  EXPECT_EQ(net->out->linear->weight.scalar_type(), torch::kFloat32);
+  EXPECT_EQ(block->ffn->norm->emb_layers->parameters()[0].scalar_type(), torch::kFloat32);
   EXPECT_EQ(p->net()->token_embedding->weight.scalar_type(), torch::kFloat32);
+  EXPECT_EQ(fast.scalar_type(), torch::kFloat32);
   const double e = rel(fast, exact);
   EXPECT_GT(e, 1e-4) << "fast mode gave fp32's numbers: the bf16 cast did not happen";
   EXPECT_LT(e, 0.05) << "bf16 deviates more than expected";
