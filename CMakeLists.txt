@@ -22,6 +22,23 @@ set(LF_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
 
 include(third_party/dependencies.cmake)
 
+# Sanitizers (docs/building.md "Sanitizers and fuzzing"): LF_SANITIZE=ON builds everything with
+# ASan + UBSan (scripts/sanitize.sh runs the suite); LF_FUZZ=ON (clang) adds the libFuzzer targets
+# of fuzz/ and instruments the libraries for them (scripts/fuzz.sh).
+option(LF_SANITIZE "lf: build with -fsanitize=address,undefined" OFF)
+option(LF_FUZZ "lf: build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(LF_SANITIZE OR LF_FUZZ)
+  # vptr checks need the typeinfo of every polymorphic libtorch class, which libtorch does not export.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
+endif()
+if(LF_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "lf: LF_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # ---- helpers --------------------------------------------------------------------------------
 set(LF_WARNING_FLAGS -Wall -Wextra -Wno-unused-parameter)
 if(LF_WARNINGS_AS_ERRORS)
@@ -74,6 +91,10 @@ endforeach()
 
 if(LF_BUILD_APPS AND EXISTS ${PROJECT_SOURCE_DIR}/apps/CMakeLists.txt)
   add_subdirectory(apps)
+endif()
+
+if(LF_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(LF_BUILD_TESTS)

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <sstream>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -345,16 +347,34 @@ YAML::Node nest(const std::vector<std::string>& parts, size_t i, const YAML::Nod
 }  // namespace
 
 void load_config_string(const std::string& yaml_text, const std::string& name, Config& cfg) {
-  std::vector<YAML::Node> docs;
+  // Not YAML::LoadAll: yaml-cpp 0.7's never returns on some malformed text (a leading ',': found by
+  // scripts/fuzz.sh). Documents are told apart by their separators here, the one is parsed by Load.
+  bool content = false;
+  int64_t line_no = 0;
+  std::istringstream lines(yaml_text);
+  for (std::string line; std::getline(lines, line);) {
+    ++line_no;
+    const std::string t = trim(line);
+    // Document markers sit at column 0 and end there or at a space (an indented '---' is content).
+    auto marker = [&](const char* m) {
+      return line.rfind(m, 0) == 0 && (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+    };
+    const bool separator = marker("---") || marker("...");
+    LF_CHECK(!(separator && content), "{}:{}: expected one YAML document, found another after this line's '{}' "
+             "(remove it)", name, line_no, t.substr(0, 3));
+    content = content || (!separator && !t.empty() && t[0] != '#');
+  }
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(yaml_text);
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}: YAML parse error: {}", name, e.mark.is_null() ? 1 : e.mark.line + 1, e.msg));
   }
-  LF_CHECK(docs.size() <= 1, "{}: expected one YAML document, found {} (remove the extra '---')", name,
-           docs.size());
+  // yaml-cpp reads some garbage (", 20 0 nu1,") as an empty document: that is not "all defaults".
+  LF_CHECK(!(root.IsNull() && content), "{}:1: expected a YAML mapping of config keys, got text that is not one",
+           name);
   Source src{name, false};
-  if (!docs.empty()) read_root(docs[0], src, cfg);
+  if (root.IsDefined() && !root.IsNull()) read_root(root, src, cfg);
   try {
     validate_all(cfg);
   } catch (const Error& e) {

@@ -217,7 +217,15 @@ TEST(YamlConfig, ParseErrorsAndValidateErrorsNameTheFile) {
   EXPECT_NE(m.find("YAML parse error"), std::string::npos) << m;
   EXPECT_NE(m.find("cfg.yaml:3:"), std::string::npos) << m;  // yaml-cpp notices at the next line
   EXPECT_EQ(load_error("seed: 1\n---\nseed: 2\n"),
-            "cfg.yaml: expected one YAML document, found 2 (remove the extra '---')");
+            "cfg.yaml:2: expected one YAML document, found another after this line's '---' (remove it)");
+  // A leading '---' and an indented one (block-scalar content) are not a second document.
+  Top ok;
+  load_config_string("---\nname: |\n  --- not a marker\n", "cfg.yaml", ok);
+  EXPECT_EQ(ok.name, "--- not a marker\n");
+  // Found by scripts/fuzz.sh: yaml-cpp 0.7's LoadAll never returned on this text, and Load reads
+  // it as an empty document; it is an error, at once.
+  EXPECT_EQ(load_error(", 20 0 nu1,"), "cfg.yaml:1: expected a YAML mapping of config keys, got text that is not one");
+  EXPECT_EQ(load_error(","), "cfg.yaml:1: expected a YAML mapping of config keys, got text that is not one");
   EXPECT_EQ(load_error("sampler:\n  window: [0.5]\n"), "cfg.yaml: sampler.window: expected 2 values, got 1");
 }
 
