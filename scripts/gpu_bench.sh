@@ -39,16 +39,18 @@ bench() {  # bench NAME FLAGS...
   [ -f "$OUT/$name.md" ] && cat "$OUT/$name.md"
 }
 ALL=unguided,pace,adapter,both
+# Most informative first (a call can be cut short): the shipped modes, then the one-at-a-time steps.
+bench b1_fast_graph    --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 1 --variants $ALL --breakdown 1
+bench b1_exact_graph   --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 1 --variants $ALL
 bench b1_fp32_matmul   --samples "$SAMPLES" --precision exact --tf32 0 --attention matmul --cuda-graph 0 --variants unguided,both
+bench b64_fast_graph   --samples "$SAMPLES64" --batch 64 --iters 3 --precision fast --attention fused --cuda-graph 1 --variants $ALL
+timeout 100 "$PY" scripts/bench_reference.py --device cuda --sample-steps 50 --batch 1 --tf32 1 --samples 5 | tee -a "$OUT/reference.jsonl"
 bench b1_tf32_matmul   --samples "$SAMPLES" --precision exact --tf32 1 --attention matmul --cuda-graph 0 --variants unguided
 bench b1_tf32_sdpa     --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 0 --variants unguided
-bench b1_exact_graph   --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 1 --variants $ALL
 bench b1_fp32_graph    --samples "$SAMPLES" --precision exact --tf32 0 --attention fused  --cuda-graph 1 --variants unguided,both
 bench b1_fast_nograph  --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 0 --variants unguided
-bench b1_fast_graph    --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 1 --variants $ALL --breakdown 1
-bench b64_fast_graph   --samples "$SAMPLES64" --batch 64 --iters 3 --precision fast --attention fused --cuda-graph 1 --variants $ALL
 bench b64_exact_graph  --samples "$SAMPLES64" --batch 64 --iters 3 --precision exact --tf32 1 --attention fused --cuda-graph 1 --variants unguided,both
 echo "== PyTorch reference (scripts/bench_reference.py, eager, same card)"
-for args in "--batch 1 --tf32 0 --samples 5" "--batch 1 --tf32 1 --samples 5" "--batch 64 --tf32 1 --samples 2 --iters 3"; do
+for args in "--batch 1 --tf32 0 --samples 5" "--batch 64 --tf32 1 --samples 2 --iters 3"; do
   timeout 150 "$PY" scripts/bench_reference.py --device cuda --sample-steps 50 $args | tee -a "$OUT/reference.jsonl"
 done
