@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <tuple>
 
 #include "lf/core/error.h"
@@ -150,6 +151,14 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   if (!unknown.empty())
     r.notes.push_back(fmt::format("text: {} word(s) outside the checkpoint's vocabulary read as unknown: {}",
                                   unknown.size(), listed));
+  for (const auto& t : std::set<std::string>(texts.begin(), texts.end())) {
+    const int64_t n_tok = pipe_->token_count(t), cap = pipe_->token_capacity();
+    if (n_tok > cap)  // clip.tokenize(truncate=True) keeps the first tokens, as the reference does
+      r.notes.push_back(fmt::format("text: the prompt has {} tokens; the text encoder reads the first {} and ignores "
+                                    "the last {} (shorten the prompt to keep them)", n_tok, cap, n_tok - cap));
+    if (n_tok == 0)
+      r.notes.push_back("text: the prompt is empty: the motion is conditioned on the empty text (close to unconditional)");
+  }
   Timer timer;
   auto cond = pipe_->encode_texts(texts);  // (N, W)
   r.seconds_text = timer.seconds();

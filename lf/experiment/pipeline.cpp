@@ -101,6 +101,12 @@ std::vector<std::string> InterGenPipeline::unknown_words(const std::string& text
   return words_ ? words_->unknown_words(text) : std::vector<std::string>{};
 }
 
+int64_t InterGenPipeline::token_count(const std::string& text) const {
+  if (words_) return static_cast<int64_t>(words_->encode(text).size());
+  LF_CHECK(tokenizer_.has_value(), "no CLIP vocabulary loaded: set the vocab path (bpe_simple_vocab_16e6.txt.gz)");
+  return static_cast<int64_t>(tokenizer_->encode(text).size());
+}
+
 torch::Tensor InterGenPipeline::tokenize(const std::vector<std::string>& texts) const {
   if (words_) return words_->tokenize(texts, context_length_, /*truncate=*/true);
   LF_CHECK(tokenizer_.has_value(), "no CLIP vocabulary loaded: set the vocab path (bpe_simple_vocab_16e6.txt.gz)");

@@ -53,6 +53,10 @@ class InterGenPipeline {
   /// Words of `text` outside the embedded vocabulary (empty with the CLIP tokenizer).
   std::vector<std::string> unknown_words(const std::string& text) const;
 
+  /// Tokens of `text` between [SOT] and [EOT] before truncation (what the context must hold).
+  int64_t token_count(const std::string& text) const;
+  /// Tokens the context holds between [SOT] and [EOT] (clip_context_length - 2).
+  int64_t token_capacity() const { return context_length_ - 2; }
   /// texts -> tokens (N, L) int64 (clip.tokenize, truncate=True).
   torch::Tensor tokenize(const std::vector<std::string>& texts) const;
   /// tokens (N, L) int64 -> cond (N, W) on the pipeline's device.

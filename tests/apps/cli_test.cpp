@@ -314,6 +314,36 @@ TEST(Cli, AblateStopsCleanlyOnSigtermAndTheRerunResumes) {
   EXPECT_TRUE(fs::exists(out + "/results.json"));
 }
 
+TEST(Cli, OddPromptsAreNotedOrRefusedAndTheReportStaysValidJson) {
+  lf::test::TempDir tmp;
+  auto gen = [&](const std::string& text_arg, const std::string& out) {
+    return run("generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
+               " --set length=16 --set diffusion.strategy=ddim5 --quiet --text " + text_arg + " --out " + out);
+  };
+  // Empty: generated, and said.
+  RunResult e = gen("''", tmp.file("empty"));
+  ASSERT_EQ(e.code, 0) << e.out;
+  EXPECT_NE(e.out.find("note: text: the prompt is empty"), std::string::npos) << e.out;
+  EXPECT_EQ(lf::io::read_json(tmp.file("empty/report.json")).at("text").as_string(), "");
+  // Longer than the context: CLIP reads the first 75 tokens, as the reference; the rest is said.
+  std::string words;
+  for (int i = 0; i < 120; ++i) words += "dance ";
+  RunResult l = gen("'" + words + "'", tmp.file("long"));
+  ASSERT_EQ(l.code, 0) << l.out;
+  EXPECT_NE(l.out.find("the prompt has 120 tokens; the text encoder reads the first 75 and ignores the last 45"),
+            std::string::npos) << l.out;
+  // Quotes, tabs, newlines and non-ASCII round-trip through report.json (valid UTF-8 JSON).
+  const std::string odd = "a \"hug\"\tthen\nwave, caf\xc3\xa9 \xe2\x80\x94 end";
+  RunResult o = gen("\"$(printf 'a \"hug\"\\tthen\\nwave, caf\\303\\251 \\342\\200\\224 end')\"", tmp.file("odd"));
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(lf::io::read_json(tmp.file("odd/report.json")).at("text").as_string(), odd);
+  // Invalid UTF-8: one error line naming the prompt, exit 2, nothing written.
+  RunResult bad = gen("\"$(printf 'caf\\377 x')\"", tmp.file("bad"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("lf: error: prompt text: invalid UTF-8 at byte 3 (0xFF)"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(tmp.file("bad")));
+}
+
 TEST(Cli, RenderAndExportAGuidedGeneration) {
   lf::test::TempDir tmp;
   const std::string gen = tmp.file("gen");
