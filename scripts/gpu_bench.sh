@@ -43,6 +43,7 @@ ALL=unguided,pace,adapter,both
 bench b1_fast_graph    --samples "$SAMPLES" --precision fast  --attention fused --cuda-graph 1 --variants $ALL --breakdown 1
 bench b1_exact_graph   --samples "$SAMPLES" --precision exact --tf32 1 --attention fused  --cuda-graph 1 --variants $ALL
 bench b1_fp32_matmul   --samples "$SAMPLES" --precision exact --tf32 0 --attention matmul --cuda-graph 0 --variants unguided,both
+[ "${LF_GPU_QUICK:-0}" = 1 ] && exit 0  # little device time left: the shipped modes and the baseline only
 bench b64_fast_graph   --samples "$SAMPLES64" --batch 64 --iters 3 --precision fast --attention fused --cuda-graph 1 --variants $ALL
 timeout 100 "$PY" scripts/bench_reference.py --device cuda --sample-steps 50 --batch 1 --tf32 1 --samples 5 | tee -a "$OUT/reference.jsonl"
 bench b1_tf32_matmul   --samples "$SAMPLES" --precision exact --tf32 1 --attention matmul --cuda-graph 0 --variants unguided
