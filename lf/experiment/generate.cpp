@@ -114,6 +114,19 @@ std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length) const 
   return targets;
 }
 
+namespace {
+/// Initial noise must be finite: NaN/Inf would run the whole sampler to a diverged sample.
+/// `what` names the input (the NPY file, or "initial noise x_T" for the C++ API).
+void check_finite_noise(const torch::Tensor& x_T, const std::string& what) {
+  auto bad = torch::logical_not(torch::isfinite(x_T)).flatten();
+  if (!bad.any().item<bool>()) return;
+  const int64_t i = bad.nonzero()[0][0].item<int64_t>();
+  const int64_t F = x_T.size(-1), T = x_T.size(-2);
+  throw Error(fmt::format("{}: value {} at [{}, {}, {}]; expected finite numbers (N(0, 1) noise)", what,
+                          x_T.flatten()[i].item<double>(), i / (T * F), (i / F) % T, i % F));
+}
+}  // namespace
+
 GenerateResult GenerationSession::run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
                                       const std::vector<LeaderTarget>& targets, uint64_t seed,
                                       const ProgressFn& progress) {
@@ -124,6 +137,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   const int64_t length = x_T.size(1);
   LF_CHECK(length >= 1 && length <= cfg_.model.max_len, "generate: length: got {}, expected 1..{}", length,
            cfg_.model.max_len);
+  check_finite_noise(x_T, "generate: initial noise x_T");
   GenerateResult r;
   r.seconds_load = seconds_load_;
   r.targets = targets;
@@ -215,6 +229,7 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   torch::Tensor x_T;
   if (!cfg.noise.empty()) {
     x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
+    check_finite_noise(x_T, cfg.noise);
   } else {
     auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
     x_T = lf::randn({n, cfg.length, f}, gen);

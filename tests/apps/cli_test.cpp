@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 #include <fmt/format.h>
@@ -232,6 +233,15 @@ TEST(Cli, BadTrajectoryInputsAreOneClearError) {
       {"--trajectory " + circle + ",", "empty file name"},
       {"--trajectory " + circle + " --set guidance.pace.window=[0.2,0.6]", "window"},
   };
+  // NaN / Inf in NPY inputs: named with their position, not run into a diverged sample.
+  auto noise = torch::zeros({1, 60, 524});
+  noise[0][5][7] = std::numeric_limits<float>::quiet_NaN();
+  lf::io::write_npy(tmp.file("noise.npy"), noise);
+  auto path = torch::zeros({60, 3});
+  path[59][2] = std::numeric_limits<float>::infinity();
+  lf::io::write_npy(tmp.file("path.npy"), path);
+  cases.push_back({"--set noise=" + tmp.file("noise.npy"), tmp.file("noise.npy") + ": value nan at [0, 5, 7]; expected finite"});
+  cases.push_back({"--trajectory " + tmp.file("path.npy"), "points row 59 column 2 is inf (expected a finite number)"});
   for (const auto& c : cases) {
     RunResult r = run(tiny_generate(c.extra, out));
     EXPECT_EQ(r.code, 2) << c.extra << "\n" << r.out;
