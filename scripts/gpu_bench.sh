@@ -5,25 +5,14 @@
 # and fast) for the unguided sample and the guided variants, next to the PyTorch reference
 # (scripts/bench_reference.py) on the same card. Writes JSON lines and Markdown tables to $OUT
 # (default build-gpu/out). Needs LF_SHARED_DIR with data/stats/interhuman_262.
-set -uo pipefail
-cd "$(dirname "$0")/.."
-export LF_SHARED_DIR="${LF_SHARED_DIR:-$(cd ../shared && pwd)}"
-PY="${LF_PYTHON:-$(command -v python3)}"
-B="${LF_GPU_BUILD:-build-gpu}"
-OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
+source "$(dirname "$0")/gpu_common.sh"
 SAMPLES="${LF_BENCH_SAMPLES:-10}"; SAMPLES64="${LF_BENCH_SAMPLES64:-3}"
 CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)"
 echo "== card: $CARD; $(nproc) cores"
 if [ ! -x "$B/apps/bench/lf_bench" ] || [ "${LF_REBUILD:-1}" = 1 ]; then
-  PREFIX="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')"
-  cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
-    -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF -DLF_BUILD_TESTS="${LF_BUILD_TESTS:-OFF}" > "$OUT/configure.log" 2>&1 \
-    || { tail -30 "$OUT/configure.log"; exit 1; }
-  grep -E "^-- lf:" "$OUT/configure.log"
-  T0=$SECONDS
+  lf_gpu_configure -DLF_BUILD_TESTS="${LF_BUILD_TESTS:-OFF}" || exit 1
   TARGETS=(lf_bench); [ "${LF_BUILD_TESTS:-OFF}" = ON ] && TARGETS+=(lf_inference_tests lf_pace_tests)
-  cmake --build "$B" -j"$(nproc)" --target "${TARGETS[@]}" > "$OUT/build_bench.log" 2>&1 || { grep -E "error" -A3 "$OUT/build_bench.log" | head -40; exit 1; }
-  echo "== ${TARGETS[*]} built in $((SECONDS - T0)) s"
+  lf_gpu_build build_bench.log "${TARGETS[@]}" || exit 1
 fi
 if [ -x "$B/tests/experiment/lf_inference_tests" ] && [ "${LF_BENCH_TESTS:-1}" = 1 ]; then
   echo "== the CUDA tests of the inference modes and the graphed adapter"

@@ -2,20 +2,10 @@
 # scripts/gpu_check.sh — build and test lf against the libtorch inside the machine's PyTorch wheel
 # (CUDA), then check CPU/CUDA agreement and run the speed sweep (scripts/gpu_bench.sh) on the GPU. Used on the GPU machine
 # (docs/building.md); needs a folder with the shared goldens/data: LF_SHARED_DIR (default ../shared).
-set -uo pipefail
-cd "$(dirname "$0")/.."
-export LF_SHARED_DIR="${LF_SHARED_DIR:-$(cd ../shared && pwd)}"
-export LF_PYTHON="${LF_PYTHON:-$(command -v python3)}"
-B="${LF_GPU_BUILD:-build-gpu}"
-OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
-PREFIX="$("$LF_PYTHON" -c 'import torch;print(torch.utils.cmake_prefix_path)')"
+source "$(dirname "$0")/gpu_common.sh"
 echo "== machine: $(nproc) cores; $("$LF_PYTHON" -c 'import torch;print("torch", torch.__version__, "cuda", torch.version.cuda, torch.cuda.get_device_name(0) if torch.cuda.is_available() else "no gpu")')"
-cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
-  -DLF_PYTHON="$LF_PYTHON" -DLF_WARNINGS_AS_ERRORS=OFF > "$OUT/configure.log" 2>&1 || { tail -40 "$OUT/configure.log"; exit 1; }
-grep -E "^-- lf:" "$OUT/configure.log"
-T0=$SECONDS
-cmake --build "$B" -j"$(nproc)" > "$OUT/build.log" 2>&1 || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
-echo "== build ok in $((SECONDS - T0)) s; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
+lf_gpu_configure || exit 1
+lf_gpu_build build.log || exit 1
 T0=$SECONDS
 # One intra-op thread per test: 16 tests in parallel with 16 threads each thrash the machine.
 OMP_NUM_THREADS="${LF_CTEST_THREADS:-1}" timeout "${LF_CTEST_BUDGET_S:-1200}" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1

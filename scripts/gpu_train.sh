@@ -7,21 +7,12 @@
 #   LF_TRAIN_STEPS   steps (default: the config's); LF_TRAIN_SETS: more --set k=v, space separated
 #   LF_BUILD_ALL=1   build every target (tests too), not only the lf program
 #   LF_COPY_MODEL=0  do not copy the weights to $OUT
-set -uo pipefail
-cd "$(dirname "$0")/.."
-export LF_SHARED_DIR="${LF_SHARED_DIR:-$(cd ../shared && pwd)}"
-PY="${LF_PYTHON:-$(command -v python3)}"
-B="${LF_GPU_BUILD:-build-gpu}"
-OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
+source "$(dirname "$0")/gpu_common.sh"
 D="$LF_SHARED_DIR/data"
 if [ ! -x "$B/apps/lf/lf" ] || [ "${LF_BUILD_ALL:-0}" = 1 ]; then
-  PREFIX="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')"
-  T0=$SECONDS
-  cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$PREFIX" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
-    -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF > "$OUT/configure.log" 2>&1 || { tail -40 "$OUT/configure.log"; exit 1; }
-  target=(--target lf_cli); [ "${LF_BUILD_ALL:-0}" = 1 ] && target=()
-  cmake --build "$B" -j"$(nproc)" "${target[@]}" > "$OUT/build.log" 2>&1 || { grep -E "error" "$OUT/build.log" | head -40; exit 1; }
-  echo "== build ok in $((SECONDS - T0)) s; compiler warnings: $(grep -c 'warning:' "$OUT/build.log")"
+  lf_gpu_configure || exit 1
+  target=(lf_cli); [ "${LF_BUILD_ALL:-0}" = 1 ] && target=()
+  lf_gpu_build build.log "${target[@]}" || exit 1
 fi
 LF="$B/apps/lf/lf"
 if [ ! -d data/lf-mocap ]; then

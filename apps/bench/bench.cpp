@@ -175,8 +175,7 @@ int main(int argc, char** argv) {
     j.set("threads", static_cast<int64_t>(torch::get_num_threads()));
     j.set("model", f.model);
     j.set("checkpoint", f.checkpoint.empty() ? std::string("(random weights)") : f.checkpoint);
-    j.set("mode", fmt::format("{}{}{}{}", f.inference.precision, plan.tf32 ? "+tf32" : "",
-                              plan.fused_attention ? "+sdpa" : "", plan.cuda_graph ? "+graph" : ""));
+    j.set("mode", lf::model::describe(plan));
     j.set("frames", f.frames);
     j.set("batch", B);
 
@@ -209,7 +208,10 @@ int main(int argc, char** argv) {
       auto t = torch::full({B}, 500, torch::TensorOptions().dtype(torch::kInt64).device(dev));
       auto mine = pipe.cfg_denoiser(c, f.cfg_weight)(x, t);
       auto ref_cfg = f.inference;
-      ref_cfg.precision = "exact", ref_cfg.tf32 = false, ref_cfg.attention = "matmul", ref_cfg.cuda_graph = false;
+      ref_cfg.precision = "exact";
+      ref_cfg.tf32 = false;
+      ref_cfg.attention = "matmul";
+      ref_cfg.cuda_graph = false;
       pipe.set_inference(ref_cfg);
       auto ref = pipe.cfg_denoiser(c, f.cfg_weight)(x, t);
       pipe.set_inference(f.inference);

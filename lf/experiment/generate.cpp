@@ -142,10 +142,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   r.seconds_load = seconds_load_;
   r.targets = targets;
   r.device = pipe_->device().str();
-  const auto& plan = pipe_->inference();
-  r.inference = fmt::format("{}{}{}{}", plan.compute_dtype == torch::kBFloat16 ? "fast" : "exact",
-                            plan.tf32 ? "+tf32" : "", plan.fused_attention ? "+fused_attention" : "",
-                            plan.cuda_graph ? "+cuda_graph" : "");
+  r.inference = model::describe(pipe_->inference());
   r.notes = notes_;
   std::vector<std::string> unknown;
   std::string listed;

@@ -139,23 +139,19 @@ model::InferencePlan InterGenPipeline::set_inference(const model::InferenceConfi
 }
 
 diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, double cfg_weight) {
-  const auto dtype = model::denoiser_dtype(net_);
-  auto c = cond.to(device_).to(dtype);  // (B, W)
+  auto c = cond.to(device_);                                            // (B, W)
   if (cfg_weight != 1.0) c = torch::cat({c, torch::zeros_like(c)}, 0);  // (2B, W): cond rows then uncond rows
-  // in = {x (B, T, F) fp32, t (B,) int64, cond rows (B or 2B, W)} -> {x0 (B, T, F) fp32}
-  TensorListFn fn = [this, cfg_weight, dtype](const TensorList& in) -> TensorList {
-    const auto& x = in[0];
+  // in = {x (B, T, F), t (B,) int64, cond rows (B or 2B, W)} -> {x0 (B, T, F)}, fp32 in both modes
+  TensorListFn fn = [this, cfg_weight](const TensorList& in) -> TensorList {
     const auto t = in[1].to(device_);
-    if (cfg_weight == 1.0) return {net_->denoise(x.to(dtype), t, in[2]).to(torch::kFloat32)};  // (B, T, F)
-    auto xx = torch::cat({x, x}, 0).to(dtype);                                                 // (2B, T, F)
-    auto out = net_->denoise(xx, torch::cat({t, t}, 0), in[2]).to(torch::kFloat32);
-    return {diffusion::cfg_combine(out, cfg_weight)};                                          // (B, T, F)
+    if (cfg_weight == 1.0) return {net_->denoise(in[0], t, in[2])};                           // (B, T, F)
+    auto out = net_->denoise(torch::cat({in[0], in[0]}, 0), torch::cat({t, t}, 0), in[2]);    // (2B, T, F)
+    return {diffusion::cfg_combine(out, cfg_weight)};                                         // (B, T, F)
   };
   if (plan_.cuda_graph) {
-    // One graph per (weight, shapes), kept across samples: cond is an input, not a constant.
-    const auto key = fmt::format("{}:{}", cfg_weight, c10::toString(dtype));
-    auto it = graphs_.find(key);
-    if (it == graphs_.end()) it = graphs_.emplace(key, graphed(std::move(fn), graph_status_)).first;
+    // One graph per weight (and shapes), kept across samples: cond is an input, not a constant.
+    auto it = graphs_.find(cfg_weight);
+    if (it == graphs_.end()) it = graphs_.emplace(cfg_weight, graphed(std::move(fn), graph_status_)).first;
     fn = it->second;
   }
   return [fn, c](const torch::Tensor& x, const torch::Tensor& t) { return fn({x, t, c})[0]; };

@@ -71,8 +71,8 @@ class InterGenPipeline {
   /// Captures, replays and any capture failure of the denoiser's CUDA graphs.
   const GraphStatus& graph_status() const { return *graph_status_; }
 
-  /// The CFG denoiser for a fixed cond (B, W): x (B, T, F) fp32, t (B,) -> x0 (B, T, F) fp32 (the
-  /// network itself may run in bf16: inference precision fast). weight 1 runs only the conditional
+  /// The CFG denoiser for a fixed cond (B, W): x (B, T, F) fp32, t (B,) -> x0 (B, T, F) fp32 (its
+  /// matrix products may run in bf16: inference precision fast). weight 1 runs only the conditional
   /// branch (no doubled batch). With CUDA graphs on, each shape is captured once and replayed.
   diffusion::DenoiseFn cfg_denoiser(const torch::Tensor& cond, double cfg_weight);
 
@@ -93,7 +93,7 @@ class InterGenPipeline {
   int64_t context_length_;
   model::InferencePlan plan_;
   std::vector<torch::Tensor> fp32_decoder_;  ///< decoder state kept (on the CPU) while it runs in bf16
-  std::map<std::string, TensorListFn> graphs_;  ///< graphed CFG denoisers by weight and dtype
+  std::map<double, TensorListFn> graphs_;  ///< graphed CFG denoisers by weight (cleared by set_inference)
   std::shared_ptr<GraphStatus> graph_status_ = std::make_shared<GraphStatus>();
 };
 

@@ -9,6 +9,7 @@
 
 #include "lf/core/cuda_graph.h"
 #include "lf/core/error.h"
+#include "lf/io/yaml_config.h"
 #include "lf/motion/capsule.h"
 #include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/ksa_objective.h"
@@ -84,11 +85,9 @@ TensorList optimise(const AdapterConfig& cfg, const motion::CapsuleSet& caps, co
 /// (a chain is built per sample; one capture then serves them all).
 TensorListFn graphed_optimiser(const AdapterConfig& cfg, const motion::CapsuleSet& caps,
                                std::shared_ptr<GraphStatus>& status) {
-  std::string key = fmt::format("{} {} {} {} {} {} {} {} {} {} {} {} [", cfg.delta, cfg.capsule_margin,
-                                cfg.lambda_velocity, cfg.velocity_margin, cfg.iters, cfg.lr, cfg.push_m, cfg.frames,
-                                cfg.smooth_sigma, cfg.dilate_frames, cfg.capsules.head_radius,
-                                caps.radius_sum.device().str());
-  for (double r : cfg.capsules.radii) key += fmt::format("{},", r);
+  // Every field of the config (its YAML form, so a field added later is part of the key) and the device.
+  AdapterConfig fields = cfg;
+  const std::string key = lf::io::to_yaml(fields) + caps.radius_sum.device().str();
   static std::mutex mu;
   // Never destroyed: the graphs hold CUDA memory that must not be freed after CUDA's teardown.
   static auto* cache = new std::map<std::string, std::pair<TensorListFn, std::shared_ptr<GraphStatus>>>();

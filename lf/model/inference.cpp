@@ -23,7 +23,10 @@ void InferenceConfig::validate() const {
            "attention: got \"{}\", expected auto, fused or matmul", attention);
 }
 
-torch::ScalarType denoiser_dtype(InterGen& net) { return net->decoder->net->motion_embed->weight.scalar_type(); }
+std::string describe(const InferencePlan& plan) {
+  return fmt::format("{}{}{}{}", plan.compute_dtype == torch::kBFloat16 ? "fast" : "exact", plan.tf32 ? "+tf32" : "",
+                     plan.fused_attention ? "+fused_attention" : "", plan.cuda_graph ? "+cuda_graph" : "");
+}
 
 std::vector<torch::Tensor> low_precision_parameters(InterGen& net) {
   std::vector<torch::Tensor> out;

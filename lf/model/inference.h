@@ -47,8 +47,8 @@ struct InferencePlan {
 /// (it stays off for `tf32: false`, so a later exact run in the same process is fp32 again).
 InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::Device device);
 
-/// The dtype the denoiser takes and returns (fp32 in both modes).
-torch::ScalarType denoiser_dtype(InterGen& net);
+/// The mode that runs, for reports: "exact" or "fast", then "+tf32", "+fused_attention", "+cuda_graph".
+std::string describe(const InferencePlan& plan);
 /// The denoiser parameters that fast mode keeps in bf16 (attention and feed-forward weights).
 std::vector<torch::Tensor> low_precision_parameters(InterGen& net);
 

@@ -1,0 +1,76 @@
+// lf/train/train_config.cpp — the training configs' field lists and checks (OptimConfig,
+// TrainConfig; trainer.h) and the learning-rate schedule they describe.
+#include "lf/train/trainer.h"
+
+#include <torch/version.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lf/core/constants.h"
+#include "lf/core/error.h"
+#include "lf/train/amp.h"
+
+namespace lf::train {
+
+void OptimConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("lr", lr, {"AdamW peak learning rate", lf::Range{0, 1}});
+  v.field("weight_decay", weight_decay, {"AdamW weight decay", lf::Range{0, 1}});
+  v.field("warmup_steps", warmup_steps, {"linear warm-up steps (0 = none)", lf::Range{0, {}}});
+  v.field("cosine", cosine, {"cosine decay of the learning rate over `steps`"});
+  v.field("grad_clip", grad_clip, {"gradient-norm clipping (0 = off)", lf::Range{0, {}}});
+  v.field("ema_decay", ema_decay, {"EMA decay of the weights (0 = off)", lf::Range{0, 0.999999}});
+}
+
+void TrainConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("source", source, {"training data", {}, {"bvh", "interhuman"}});
+  v.group("data", data, "mocap clips (source: bvh)");
+  v.group("interhuman", interhuman, "InterHuman dataset (source: interhuman)");
+  v.field("val_split", val_split, {"interhuman: split of the validation batch"});
+  v.group("model", model, "network sizes (lf::model::ModelConfig)");
+  v.group("diffusion", diffusion, "diffusion process (training uses diffusion_steps and beta_schedule)");
+  v.group("optim", optim, "optimiser and learning-rate schedule");
+  v.field("t_bar", t_bar, {"geometric losses only for t <= t_bar (InterGen T_BAR)", lf::Range{0, {}}});
+  v.field("cond_drop_prob", cond_drop_prob, {"text dropout for classifier-free guidance", lf::Range{0, 1}});
+  v.field("batch_size", batch_size, {"samples per step", lf::Range{1, 1 << 16}});
+  v.field("data_workers", data_workers, {"threads preparing the next steps' batches ahead of the step (0 = none); "
+                                         "the batches are the same either way", lf::Range{0, 64}});
+  v.field("steps", steps, {"total optimisation steps", lf::Range{1, {}}});
+  v.field("time_limit_s", time_limit_s, {"stop after this many seconds of training, still writing the final checkpoint "
+                                         "(the learning-rate schedule stays that of `steps`; 0 = no limit)", lf::Range{0, {}}});
+  v.field("seed", seed, {"seed of every random draw", lf::Range{0, {}}});
+  v.field("device", device, {"cpu, cuda or cuda:N"});
+  v.field("amp", amp, {"CUDA bf16 autocast of the network (libtorch >= 2)"});
+  v.field("tf32", tf32, {"CUDA: let float32 matrix products use TF32 tensor cores (10-bit mantissa inputs)"});
+  v.field("out_dir", out_dir, {"checkpoints, statistics and train_log.csv go here"});
+  v.field("checkpoint_every", checkpoint_every, {"checkpoint every N steps (0 = only the final one)", lf::Range{0, {}}});
+  v.field("val_every", val_every, {"validation loss every N steps (0 = off)", lf::Range{0, {}}});
+  v.field("val_batch", val_batch, {"validation batch size (0 = batch_size)", lf::Range{0, 1 << 16}});
+  v.field("log_every", log_every, {"CSV row every N steps", lf::Range{1, {}}});
+  v.field("init_checkpoint", init_checkpoint, {"fine-tune from this converted InterGen / lf archive"});
+  v.field("resume", resume, {"continue from a ckpt_<step>.pt of an earlier run (its .optim.pt beside it)"});
+  v.field("stats_dir", stats_dir, {"folder with global_mean.npy / global_std.npy; empty = compute from the data"});
+  v.field("stats_samples", stats_samples, {"samples drawn to compute the statistics", lf::Range{1, {}}});
+  v.field("vocab", vocab, {"CLIP BPE vocabulary (bpe_simple_vocab_16e6.txt.gz)"});
+  v.field("tokenizer", tokenizer,
+          {"clip: CLIP BPE file `vocab`; words: a word vocabulary of the captions, embedded with the statistics in "
+           "every checkpoint", {}, {"clip", "words"}});
+  v.field("overfit_batch", overfit_batch, {"debugging: reuse step 1's batch, t and noise every step"});
+}
+
+void TrainConfig::validate() const {
+  LF_CHECK(source != "bvh" || !data.clips.empty(), "data.clips: source 'bvh' needs at least one clip");
+  if (source == "interhuman") interhuman.dataset.validate();
+  LF_CHECK(init_checkpoint.empty() || resume.empty(), "init_checkpoint and resume are exclusive (got both)");
+  LF_CHECK(device == "cpu" || device.rfind("cuda", 0) == 0, "device: got '{}', expected cpu, cuda or cuda:N", device);
+  LF_CHECK(!amp || amp_supported(), "amp: this libtorch ({}) has no C++ autocast; set amp: false", TORCH_VERSION);
+  LF_CHECK(!amp || device != "cpu", "amp: autocast is for CUDA; set amp: false on device cpu");
+}
+
+double learning_rate(const OptimConfig& o, int64_t s, int64_t steps) {
+  double f = o.cosine ? 0.5 * (1 + std::cos(kPi * static_cast<double>(s) / static_cast<double>(steps))) : 1.0;
+  if (o.warmup_steps > 0) f *= std::min(1.0, static_cast<double>(s + 1) / static_cast<double>(o.warmup_steps));
+  return o.lr * f;
+}
+
+}  // namespace lf::train
