@@ -104,13 +104,13 @@ GenerationSession::GenerationSession(const GenerateConfig& cfg) : cfg_(cfg) {
 
 GenerationSession::~GenerationSession() = default;
 
-std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length) const {
+std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length, std::vector<std::string>* notes) const {
   std::vector<LeaderTarget> targets;
   if (cfg_.trajectory.empty()) return targets;
   const auto leaders = guidance::leader_persons(cfg_.guidance.pace.leader);
   for (size_t i = 0; i < leaders.size(); ++i)
     targets.push_back({leaders[i], guidance::read_trajectory(cfg_.trajectory.at(i), length, guidance::kDefaultFps,
-                                                             leaders[i])});
+                                                             leaders[i], notes)});
   return targets;
 }
 
@@ -138,6 +138,9 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   LF_CHECK(length >= 1 && length <= cfg_.model.max_len, "generate: length: got {}, expected 1..{}", length,
            cfg_.model.max_len);
   check_finite_noise(x_T, "generate: initial noise x_T");
+  for (const auto& t : targets)
+    guidance::check_target(t.trajectory, length, guidance::kDefaultFps,
+                           fmt::format("generate: the target of person {}", t.person + 1));
   GenerateResult r;
   r.seconds_load = seconds_load_;
   r.targets = targets;
@@ -222,7 +225,8 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
 GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   GenerationSession session(cfg);
   const int64_t n = cfg.num_samples, f = 2 * motion::kFeatDim;
-  auto targets = session.read_targets(cfg.length);
+  std::vector<std::string> read_notes;
+  auto targets = session.read_targets(cfg.length, &read_notes);
   torch::Tensor x_T;
   if (!cfg.noise.empty()) {
     x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
@@ -232,7 +236,9 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
     x_T = lf::randn({n, cfg.length, f}, gen);
   }
   std::vector<std::string> texts(static_cast<size_t>(n), cfg.text);
-  return session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress);
+  GenerateResult r = session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress);
+  r.notes.insert(r.notes.begin(), read_notes.begin(), read_notes.end());
+  return r;
 }
 
 namespace {

@@ -89,11 +89,13 @@ class GenerationSession {
   GenerationSession(const GenerationSession&) = delete;
   GenerationSession& operator=(const GenerationSession&) = delete;
 
-  /// The config's trajectory files resampled to `length` (empty: text only).
-  std::vector<LeaderTarget> read_targets(int64_t length) const;
+  /// The config's trajectory files resampled to `length` (empty: text only). `notes` (optional)
+  /// receives what reading them found (a path stretched in time).
+  std::vector<LeaderTarget> read_targets(int64_t length, std::vector<std::string>* notes = nullptr) const;
   /// One batch: texts (N), x_T (N, T, 524) normalised initial noise, leader targets shared by all
   /// N (T rows each; empty = text only). `seed` seeds the sampler's noise (DDPM / eta > 0) and,
-  /// as seed + 1, the guidance chain.
+  /// as seed + 1, the guidance chain. Each target passes guidance::check_target (T rows, finite,
+  /// a speed a person can move at).
   GenerateResult run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
                      const std::vector<LeaderTarget>& targets, uint64_t seed, const ProgressFn& progress = nullptr);
   const GenerateConfig& config() const { return cfg_; }

@@ -255,4 +255,30 @@ Trajectory from_motion(const torch::Tensor& feat, bool include_height) {
   return t;
 }
 
+void check_target(const Trajectory& traj, int64_t frames, double fps, const std::string& what) {
+  LF_CHECK(traj.points.defined() && traj.mask.defined() && traj.points.dim() == 2 && traj.points.size(1) == 3 &&
+               traj.mask.sizes() == traj.points.sizes(),
+           "{}: expected points (T, 3) and a mask of the same shape", what);
+  LF_CHECK(frames == kNaturalLength || traj.frames() == frames, "{}: {} rows, expected one per generated frame ({})",
+           what, traj.frames(), frames);
+  const auto p = traj.points.to(torch::kCPU, torch::kFloat64).contiguous();  // (T, 3)
+  const auto m = traj.mask.to(torch::kCPU, torch::kBool).contiguous();      // (T, 3)
+  LF_CHECK(torch::isfinite(p).all().item<bool>(), "{}: points hold NaN or Inf (expected finite metres)", what);
+  const auto pa = p.accessor<double, 2>();
+  const auto ma = m.accessor<bool, 2>();
+  int64_t prev = -1;  // last frame with x and z constrained
+  for (int64_t f = 0; f < traj.frames(); ++f) {
+    if (!(ma[f][0] && ma[f][2])) continue;
+    if (prev >= 0) {
+      const double d = std::hypot(pa[f][0] - pa[prev][0], pa[f][2] - pa[prev][2]);
+      const double speed = d * fps / static_cast<double>(f - prev);
+      LF_CHECK(speed <= kMaxTargetSpeedMps,
+               "{}: the path moves {:.1f} m/s between frames {} and {} (at {:g} fps), faster than a person can "
+               "(at most {} m/s); coordinates are metres - is the file in centimetres, or too short for the length?",
+               what, speed, prev, f, fps, kMaxTargetSpeedMps);
+    }
+    prev = f;
+  }
+}
+
 }  // namespace lf::guidance

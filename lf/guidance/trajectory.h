@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace lf::guidance {
 
@@ -20,6 +21,12 @@ constexpr double kDefaultFps = 30.0;
 /// Pass as `frames` to keep a trajectory's natural length (dense: N rows; waypoints: up to the
 /// last waypoint; polyline: until the end of the path is reached).
 constexpr int64_t kNaturalLength = -1;
+/// Fastest horizontal speed a target may ask of a person between two constrained frames: above the
+/// fastest sprint ever timed (about 12.4 m/s). A path beyond it is almost always in the wrong units
+/// (centimetres, or frames at another rate), so it is refused rather than dragged along.
+constexpr double kMaxTargetSpeedMps = 12.5;
+/// A dense path stretched (or squeezed) in time by more than this fraction is noted: its speeds change.
+constexpr double kStretchNoteFraction = 0.02;
 
 struct Trajectory {
   torch::Tensor points;  ///< (T, 3) float32 metres, finite (unconstrained entries hold a filler value)
@@ -63,9 +70,18 @@ Trajectory from_motion(const torch::Tensor& feat, bool include_height = true);
 /// An .npy holding a motion instead of a path — (T, 262) denormalised features, or (T, 2, 262) like
 /// lf generate's motion.npy and dataset samples — gives that motion's root path (from_motion) of
 /// `person` (0 or 1; used only for (T, 2, 262)), resampled to `frames`.
-/// Every malformed file is one lf::Error naming the file, the line / field and what was expected.
+/// Every malformed file is one lf::Error naming the file, the line / field and what was expected;
+/// the result also passes check_target. `notes` (optional) receives what the user should know: a
+/// dense path whose rows were stretched to `frames` (its speeds scaled by rows / frames).
 Trajectory read_trajectory(const std::string& path, int64_t frames = kNaturalLength,
-                           double fps = kDefaultFps, int64_t person = 0);
+                           double fps = kDefaultFps, int64_t person = 0,
+                           std::vector<std::string>* notes = nullptr);
+
+/// The check every guidance target passes (files through read_trajectory, C++ targets in
+/// lf::experiment::GenerationSession::run): `frames` rows (kNaturalLength: any), finite points and
+/// a horizontal speed between consecutive constrained frames of at most kMaxTargetSpeedMps at
+/// `fps`. One lf::Error starting with `what` otherwise.
+void check_target(const Trajectory& traj, int64_t frames, double fps, const std::string& what);
 
 /// Writes the dense CSV form `frame,x,y,z,mask_x,mask_y,mask_z` (read back exactly by
 /// read_trajectory with kNaturalLength), atomically.

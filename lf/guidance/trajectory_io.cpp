@@ -32,9 +32,20 @@ torch::Tensor to_tensor(const std::vector<std::vector<double>>& rows, int64_t wi
   return t;
 }
 
+/// A dense path of `rows` rows stretched to `frames`: said, because its speeds scale by the
+/// ratio of their frame intervals.
+void note_stretch(const std::string& path, int64_t rows, int64_t frames, std::vector<std::string>* notes) {
+  if (!notes || frames == kNaturalLength || frames < 2 || rows < 2) return;
+  const double scale = static_cast<double>(rows - 1) / static_cast<double>(frames - 1);
+  if (std::abs(scale - 1) <= kStretchNoteFraction) return;
+  notes->push_back(fmt::format("{}: {} rows stretched to {} frames, so the path's speeds are scaled by {:.2f} (give "
+                               "one row per frame, a 'frame' column or timed waypoints to keep them)",
+                               path, rows, frames, scale));
+}
+
 // ---- CSV --------------------------------------------------------------------------------------
 
-Trajectory read_csv(const std::string& path, int64_t frames, double fps) {
+Trajectory read_csv(const std::string& path, int64_t frames, double fps, std::vector<std::string>* notes) {
   const std::string text = lf::io::read_file(path);
   std::vector<std::pair<int, std::string>> lines;  // (1-based line number, content)
   size_t start = 0;
@@ -135,7 +146,10 @@ Trajectory read_csv(const std::string& path, int64_t frames, double fps) {
     LF_CHECK(pts.size() >= 2, "{}: need at least 2 waypoints (rows), got {}", path, pts.size());
     return from_waypoints(torch::tensor(key, torch::kFloat64), p, frames, fps);
   }
-  if (!has("frame")) return from_dense(p, frames, mask);
+  if (!has("frame")) {
+    note_stretch(path, p.size(0), frames, notes);
+    return from_dense(p, frames, mask);
+  }
 
   // Sparse per-frame rows: listed frames constrained, the others masked out (holding the
   // previous listed point). No resampling: frame indices are absolute.
@@ -195,7 +209,7 @@ bool json_flag(const lf::io::Json& j, const std::string& path, const std::string
   return j.as_number() == 1;
 }
 
-Trajectory read_json_file(const std::string& path, int64_t frames, double fps) {
+Trajectory read_json_file(const std::string& path, int64_t frames, double fps, std::vector<std::string>* notes) {
   const lf::io::Json root = lf::io::read_json(path);
   LF_CHECK(root.is_object(), "{}: expected a JSON object with keys {}", path, kJsonKeys);
   for (const auto& kv : root.as_object()) {
@@ -270,35 +284,40 @@ Trajectory read_json_file(const std::string& path, int64_t frames, double fps) {
     }
     if (!per_coord) mask = mask.squeeze(1);
   }
+  note_stretch(path, pts.size(0), frames, notes);
   return from_dense(pts, frames, mask);
 }
 
 // ---- NPY --------------------------------------------------------------------------------------
 
-Trajectory read_npy_file(const std::string& path, int64_t frames, int64_t person) {
+Trajectory read_npy_file(const std::string& path, int64_t frames, int64_t person, std::vector<std::string>* notes) {
   const torch::Tensor a = lf::io::read_npy(path);
   LF_CHECK(a.is_floating_point(), "{}: expected float32 or float64 data, got {}", path,
            std::string(c10::toString(a.scalar_type())));
   const int64_t D = lf::motion::kFeatDim;
   // A motion (lf generate's motion.npy, or a dataset sample): the root path of one person.
   if (a.dim() == 2 && a.size(1) == D) {
+    note_stretch(path, a.size(0), frames, notes);
     Trajectory t = from_motion(a);
     return frames == kNaturalLength ? t : resample(t, frames);
   }
   if (a.dim() == 3 && a.size(1) == 2 && a.size(2) == D) {
     LF_CHECK(person == 0 || person == 1, "{}: person: got {}, expected 0 or 1", path, person);
+    note_stretch(path, a.size(0), frames, notes);
     Trajectory t = from_motion(a.select(1, person));  // (T, 262)
     return frames == kNaturalLength ? t : resample(t, frames);
   }
   LF_CHECK(a.dim() == 2 && (a.size(1) == 2 || a.size(1) == 3) && a.size(0) >= 1,
            "{}: expected an (N, 2) [x, z] or (N, 3) [x, y, z] path, or a (T, 262) / (T, 2, 262) motion, got shape {}",
            path, lf::detail::shape_str(a.sizes().vec()));
+  note_stretch(path, a.size(0), frames, notes);
   return from_dense(a, frames);
 }
 
 }  // namespace
 
-Trajectory read_trajectory(const std::string& path, int64_t frames, double fps, int64_t person) {
+Trajectory read_trajectory(const std::string& path, int64_t frames, double fps, int64_t person,
+                           std::vector<std::string>* notes) {
   const size_t dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -306,9 +325,11 @@ Trajectory read_trajectory(const std::string& path, int64_t frames, double fps, 
   LF_CHECK(ext == "csv" || ext == "json" || ext == "npy",
            "{}: unknown trajectory file type '.{}' (expected .csv, .json or .npy)", path, ext);
   try {
-    if (ext == "csv") return read_csv(path, frames, fps);
-    if (ext == "json") return read_json_file(path, frames, fps);
-    return read_npy_file(path, frames, person);
+    Trajectory t = ext == "csv"    ? read_csv(path, frames, fps, notes)
+                   : ext == "json" ? read_json_file(path, frames, fps, notes)
+                                   : read_npy_file(path, frames, person, notes);
+    check_target(t, frames, fps, path);
+    return t;
   } catch (const lf::Error& e) {
     const std::string what = e.what();
     if (what.find(path) != std::string::npos) throw;

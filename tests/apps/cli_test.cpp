@@ -30,8 +30,8 @@ struct RunResult {
   std::string out;  // stdout + stderr
 };
 
-RunResult run(const std::string& args) {
-  std::string cmd = std::string(LF_CLI_PATH) + " " + args + " 2>&1";
+RunResult run_command(const std::string& command) {
+  std::string cmd = command + " 2>&1";
   RunResult r{-1, ""};
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -42,6 +42,8 @@ RunResult run(const std::string& args) {
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+RunResult run(const std::string& args) { return run_command(std::string(LF_CLI_PATH) + " " + args); }
 
 std::string golden() { return shared_path("golden/intergen-tiny"); }
 
@@ -194,7 +196,9 @@ TEST(Cli, GenerateWithATrajectoryGuidesTheLeaderAndReportsMetrics) {
   auto rb = lf::io::read_json(tmp.file("both/report.json"));
   EXPECT_EQ(rb.at("metrics").at("leaders").as_array().size(), 2u);
   EXPECT_LE(rb.at("metrics").at("avg_err_m").as_number(), 0.05);
-  EXPECT_NE(rb.at("notes")[0].as_string().find("adapter skipped"), std::string::npos);
+  bool said = false;  // beside the notes that the 15-row circle and the L path were stretched to 60 frames
+  for (const auto& n : rb.at("notes").as_array()) said = said || n.as_string().find("adapter skipped") != std::string::npos;
+  EXPECT_TRUE(said) << rb.at("notes").dump(-1);
   EXPECT_TRUE(fs::exists(tmp.file("both/trajectory_1.csv")) && fs::exists(tmp.file("both/trajectory_2.csv")));
 }
 
@@ -221,6 +225,7 @@ TEST(Cli, BadTrajectoryInputsAreOneClearError) {
   lf::test::TempDir tmp;
   const std::string out = tmp.file("never"), circle = source_path("configs/trajectories/circle_r1.csv");
   std::ofstream(tmp.file("bad.csv")) << "frame,x,y,z\n0,0,0,nope\n";
+  std::ofstream(tmp.file("cm.csv")) << "x,z\n0,0\n100,0\n200,0\n";  // 2 m written in centimetres
   struct Case {
     std::string extra, expect;
   };
@@ -232,6 +237,7 @@ TEST(Cli, BadTrajectoryInputsAreOneClearError) {
       {"--trajectory " + tmp.file("bad.csv"), tmp.file("bad.csv")},
       {"--trajectory " + circle + ",", "empty file name"},
       {"--trajectory " + circle + " --set guidance.pace.window=[0.2,0.6]", "window"},
+      {"--trajectory " + tmp.file("cm.csv"), tmp.file("cm.csv") + ": the path moves 101.7 m/s between frames 0 and 1"},
   };
   // NaN / Inf in NPY inputs: named with their position, not run into a diverged sample.
   auto noise = torch::zeros({1, 60, 524});
@@ -324,6 +330,19 @@ TEST(Cli, AblateStopsCleanlyOnSigtermAndTheRerunResumes) {
   EXPECT_TRUE(fs::exists(out + "/results.json"));
 }
 
+TEST(Cli, APathStretchedToTheLengthIsNotedOnScreenAndInTheReport) {
+  lf::test::TempDir tmp;
+  const std::string out = tmp.file("s");
+  RunResult r = run("generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
+                    " --set length=120 --set diffusion.strategy=ddim5 --trajectory " +
+                    source_path("configs/trajectories/walk/s_curve.csv") + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string note = "s_curve.csv: 150 rows stretched to 120 frames, so the path's speeds are scaled by 1.25";
+  EXPECT_NE(r.out.find("note: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(note), std::string::npos) << r.out;
+  EXPECT_NE(lf::io::read_json(out + "/report.json").at("notes")[0].as_string().find(note), std::string::npos);
+}
+
 TEST(Cli, OddPromptsAreNotedOrRefusedAndTheReportStaysValidJson) {
   lf::test::TempDir tmp;
   auto gen = [&](const std::string& text_arg, const std::string& out) {
@@ -375,6 +394,42 @@ TEST(Cli, RenderAndExportAGuidedGeneration) {
   EXPECT_GT(fs::file_size(gen + "/render.mp4"), 1000u);
   EXPECT_GT(fs::file_size(gen + "/contact_sheet.png"), 1000u);
 #endif
+}
+
+TEST(Cli, WrittenFilesReadBackWithNumpyAndPythonsJson) {
+  // Whatever lf accepts, its files are valid in their own formats for the field's tools: NumPy
+  // reads the NPY and CSV files, Python's strict UTF-8 JSON reader the report, and the BVH's motion
+  // lines carry exactly the channels its hierarchy declares.
+  lf::test::TempDir tmp;
+  const std::string gen = tmp.file("gen"), ex = tmp.file("ex");
+  RunResult g = run(tiny_generate("--set length=30 --text 'caf\xc3\xa9 \xe2\x80\x94 \"hug\"' --trajectory " +
+                                  source_path("configs/trajectories/circle_r1.csv"), gen));
+  ASSERT_EQ(g.code, 0) << g.out;
+  ASSERT_EQ(run("export " + gen + " --format bvh --out " + ex).code, 0);
+  const std::string script = tmp.file("check.py");
+  std::ofstream(script) << R"(import json, sys, numpy as np
+gen, ex = sys.argv[1], sys.argv[2]
+m = np.load(gen + "/motion.npy"); j = np.load(gen + "/joints.npy")
+assert m.shape == (30, 2, 262) and m.dtype == np.float32, (m.shape, m.dtype)
+assert j.shape == (2, 30, 22, 3) and np.isfinite(j).all(), j.shape
+t = np.loadtxt(gen + "/trajectory_1.csv", delimiter=",", skiprows=1)
+assert t.shape == (30, 7) and (t[:, 0] == np.arange(30)).all(), t.shape
+r = json.load(open(gen + "/report.json", encoding="utf-8"))
+assert r["text"] == "caf\u00e9 \u2014 \"hug\"", r["text"]
+for p in (1, 2):
+    lines = open(ex + "/person%d.bvh" % p).read().split("\n")
+    channels = sum(int(l.split()[1]) for l in lines if l.strip().startswith("CHANNELS"))
+    k = next(i for i, l in enumerate(lines) if l.strip() == "MOTION")
+    frames = int(lines[k + 1].split(":")[1])
+    rows = [l for l in lines[k + 3:] if l.strip()]
+    assert frames == 30 and len(rows) == 30, (frames, len(rows))
+    assert all(len(l.split()) == channels for l in rows), channels
+    [float(v) for l in rows for v in l.split()]
+print("ok")
+)";
+  RunResult py = run_command(std::string(LF_PYTHON) + " " + script + " " + gen + " " + ex);
+  EXPECT_EQ(py.code, 0) << py.out;
+  EXPECT_NE(py.out.find("ok"), std::string::npos) << py.out;
 }
 
 TEST(Cli, BadInputsGiveOneClearLineExitTwoAndNoOutput) {

@@ -11,6 +11,7 @@
 #include "lf/diffusion/sampler.h"
 #include "lf/experiment/generate.h"
 #include "lf/experiment/pipeline.h"
+#include "lf/guidance/trajectory.h"
 #include "lf/io/checkpoint.h"
 #include "lf/model/intergen.h"
 #include "lf/motion/features.h"
@@ -188,6 +189,28 @@ TEST(BuiltinModel, SampleOptionsThatContradictTheStrategyAreAnError) {
   opt.method = "ddim";
   opt.eta = 0.5;
   EXPECT_THROW(pipe.sample(cond, x_T, dc, opt, &gen), Error);
+}
+
+TEST(BuiltinModel, TheCppApiChecksTargetsLikeTheFileReader) {
+  test::TempDir dir;
+  auto cfg = config_for(write_archive(dir, true, torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim})));
+  GenerationSession session(cfg);
+  auto x_T = torch::zeros({1, kFrames, 2 * motion::kFeatDim});
+  auto target = [](double metres, int64_t rows) {  // a straight path of `metres` over `rows` frames
+    return LeaderTarget{0, guidance::from_polyline(torch::tensor({0.0, 0.0, metres, 0.0}).view({2, 2}),
+                                                   metres * guidance::kDefaultFps / (rows - 1), rows)};
+  };
+  EXPECT_NO_THROW(session.run({"walk"}, x_T, {target(1.0, kFrames)}, 1));
+  auto expect = [&](const LeaderTarget& t, const std::string& what) {
+    try {
+      session.run({"walk"}, x_T, {t}, 1);
+      ADD_FAILURE() << "expected an error with '" << what << "'";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect(target(100.0, kFrames), "generate: the target of person 1: the path moves");  // 100 m: centimetres?
+  expect(target(1.0, kFrames + 1), "expected one per generated frame");
 }
 
 TEST(BuiltinModel, VocabularyOfAnotherTableSizeIsRejected) {

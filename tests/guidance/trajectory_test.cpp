@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include "lf/core/error.h"
@@ -207,8 +208,8 @@ TEST(Trajectory, FromMotionTakesTheRootPath) {
 
 TEST(TrajectoryFiles, CsvRoundTrips) {
   TempDir dir;
-  write_text(dir.file("dense.csv"), "# ground path\nx,z\n0,0\n0.5,1\n\n1,2\n");
-  EXPECT_TRUE(same(read_trajectory(dir.file("dense.csv")), from_dense(t2({{0, 0}, {0.5, 1}, {1, 2}}))));
+  write_text(dir.file("dense.csv"), "# ground path\nx,z\n0,0\n0.05,0.1\n\n0.1,0.2\n");
+  EXPECT_TRUE(same(read_trajectory(dir.file("dense.csv")), from_dense(t2({{0, 0}, {0.05, 0.1}, {0.1, 0.2}}))));
   EXPECT_EQ(read_trajectory(dir.file("dense.csv"), 9).frames(), 9);
 
   write_text(dir.file("sparse.csv"), "frame,x,y,z,mask\n2,1,0.9,1,1\n5,2,0.9,3,0\n");
@@ -231,10 +232,10 @@ TEST(TrajectoryFiles, CsvRoundTrips) {
 
 TEST(TrajectoryFiles, JsonAndNpyRoundTrips) {
   TempDir dir;
-  write_text(dir.file("d.json"), R"({"type": "dense", "points": [[0,0],[1,1],[2,4]],
+  write_text(dir.file("d.json"), R"({"type": "dense", "points": [[0,0],[0.1,0.1],[0.2,0.4]],
                                      "mask": [true, 0, 1]})");
   EXPECT_TRUE(same(read_trajectory(dir.file("d.json"), 5),
-                   from_dense(t2({{0, 0}, {1, 1}, {2, 4}}), 5, torch::tensor({true, false, true}))));
+                   from_dense(t2({{0, 0}, {0.1, 0.1}, {0.2, 0.4}}), 5, torch::tensor({true, false, true}))));
   write_text(dir.file("w.json"), R"({"type": "waypoints", "fps": 20, "points": [[0,0,0],[1,1,1],[2,1,0]],
                                      "times": [0, 1, 3]})");
   EXPECT_TRUE(same(read_trajectory(dir.file("w.json"), 70),
@@ -243,15 +244,15 @@ TEST(TrajectoryFiles, JsonAndNpyRoundTrips) {
   EXPECT_TRUE(same(read_trajectory(dir.file("p.json"), 100),
                    from_polyline(t2({{0, 0}, {0, 2}, {1, 2}}), 1.2, 100)));
 
-  const auto p2 = torch::rand({17, 2});
+  const auto p2 = 0.1 * torch::rand({17, 2});  // at most 4.2 m/s (check_target)
   lf::io::write_npy(dir.file("a.npy"), p2);
   EXPECT_TRUE(same(read_trajectory(dir.file("a.npy")), from_dense(p2), 0));
-  const auto p3 = torch::rand({9, 3}, torch::kFloat64);
+  const auto p3 = 0.1 * torch::rand({9, 3}, torch::kFloat64);
   lf::io::write_npy(dir.file("b.npy"), p3);
   EXPECT_TRUE(same(read_trajectory(dir.file("b.npy"), 30), from_dense(p3, 30), 0));
 
   // A motion.npy (T, 2, 262): the chosen person's root path (dims 0..2), all coordinates constrained.
-  const auto pair = torch::rand({12, 2, 262});
+  const auto pair = 0.1 * torch::rand({12, 2, 262});
   lf::io::write_npy(dir.file("motion.npy"), pair);
   for (int64_t p : {0, 1}) {
     auto t = read_trajectory(dir.file("motion.npy"), kNaturalLength, kDefaultFps, p);
@@ -260,7 +261,7 @@ TEST(TrajectoryFiles, JsonAndNpyRoundTrips) {
     EXPECT_TRUE(same(read_trajectory(dir.file("motion.npy"), 30, kDefaultFps, p), resample(t, 30), 0));
   }
   EXPECT_THROW(read_trajectory(dir.file("motion.npy"), 30, kDefaultFps, 2), lf::Error);
-  const auto one = torch::rand({7, 262});
+  const auto one = 0.1 * torch::rand({7, 262});
   lf::io::write_npy(dir.file("one.npy"), one);
   EXPECT_TRUE(torch::equal(read_trajectory(dir.file("one.npy")).points, one.slice(1, 0, 3)));
 }
@@ -328,6 +329,9 @@ TEST(TrajectoryFiles, EveryBadFileIsOneClearError) {
       {"fps_dense.json", R"({"type": "dense", "fps": 30, "points": [[0,0],[1,1]]})", "\"fps\" is not used"},
       {"syntax.json", R"({"type": "dense", )", "syntax.json"},
       {"bad.traj", "x,z\n0,0\n", "unknown trajectory file type"},
+      // Wrong units: 2 m in centimetres is 200 m; over 60 frames that is 100 m/s.
+      {"centimetres.csv", "x,z\n0,0\n100,0\n200,0\n", "the path moves 101.7 m/s between frames 0 and 1"},
+      {"teleport.csv", "frame,x,z\n0,0,0\n10,5,0\n", "15.0 m/s between frames 0 and 10"},
   };
   for (const auto& c : cases) {
     write_text(dir.file(c.name), c.text);
@@ -342,6 +346,47 @@ TEST(TrajectoryFiles, EveryBadFileIsOneClearError) {
   lf::io::write_npy(dir.file("nan.npy"), nan);
   expect_file_error(dir.file("nan.npy"), "row 2 column 1 is nan");
   expect_file_error(dir.file("missing.csv"), "missing.csv");
+}
+
+TEST(TrajectoryFiles, APathStretchedInTimeIsNotedAndOneRowPerFrameIsNot) {
+  TempDir dir;
+  write_text(dir.file("p.csv"), "x,z\n0,0\n0.1,0\n0.2,0\n0.3,0\n");  // 4 rows, 0.1 m apart
+  std::vector<std::string> notes;
+  Trajectory t = read_trajectory(dir.file("p.csv"), 7, kDefaultFps, 0, &notes);
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_NE(notes[0].find("4 rows stretched to 7 frames, so the path's speeds are scaled by 0.50"), std::string::npos)
+      << notes[0];
+  EXPECT_NEAR(t.points[1][0].item<double>(), 0.05, 1e-6);  // the speed the note states: half of 0.1 m per frame
+  notes.clear();
+  read_trajectory(dir.file("p.csv"), 4, kDefaultFps, 0, &notes);
+  EXPECT_TRUE(notes.empty());
+  write_text(dir.file("w.csv"), "t,x,z\n0,0,0\n1,1,0\n");  // timed: not stretched, never noted
+  read_trajectory(dir.file("w.csv"), 60, kDefaultFps, 0, &notes);
+  EXPECT_TRUE(notes.empty());
+}
+
+TEST(Trajectory, CheckTargetRefusesWrongLengthsNonFiniteAndInhumanSpeed) {
+  const auto walk = from_polyline(torch::tensor({0.0, 0.0, 3.0, 0.0}).view({2, 2}), 1.5, 60);
+  EXPECT_NO_THROW(check_target(walk, 60, kDefaultFps, "walk"));
+  auto expect = [](const Trajectory& t, int64_t frames, const std::string& what) {
+    try {
+      check_target(t, frames, kDefaultFps, "target");
+      ADD_FAILURE() << "no error, expected '" << what << "'";
+    } catch (const lf::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  expect(walk, 59, "target: 60 rows, expected one per generated frame (59)");
+  const auto sprint = from_polyline(torch::tensor({0.0, 0.0, 30.0, 0.0}).view({2, 2}), 13.0, 60);
+  expect(sprint, 60, "target: the path moves 13.0 m/s between frames 0 and 1");
+  Trajectory bad = walk;
+  bad.points = walk.points.clone();
+  bad.points[3][0] = std::numeric_limits<float>::infinity();
+  expect(bad, 60, "NaN or Inf");
+  // An unconstrained gap is not a speed: the frames in between are free.
+  Trajectory gap = from_dense(torch::tensor({0.0, 0.0, 0.0, 0.0, 10.0, 0.0}).view({3, 2}), 3,
+                              torch::tensor({true, false, true}));
+  EXPECT_NO_THROW(check_target(gap, 3, 1.0, "gap"));  // 10 m in 2 s
 }
 
 }  // namespace
