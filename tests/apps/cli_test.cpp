@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <regex>
 
@@ -394,6 +395,39 @@ TEST(Cli, RenderAndExportAGuidedGeneration) {
   EXPECT_GT(fs::file_size(gen + "/render.mp4"), 1000u);
   EXPECT_GT(fs::file_size(gen + "/contact_sheet.png"), 1000u);
 #endif
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+TEST(Cli, ASeedGivesBitIdenticalFilesAcrossProcessesAndTheResolvedConfigReplaysIt) {
+  lf::test::TempDir tmp;
+  const std::string guided = "--set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv");
+  ASSERT_EQ(run(tiny_generate(guided, tmp.file("a"))).code, 0);
+  ASSERT_EQ(run(tiny_generate(guided, tmp.file("b"))).code, 0);
+  // The resolved config.yaml of run a, given back alone, is the same run (seed, length, trajectory, weights).
+  RunResult c = run("generate --config " + tmp.file("a/config.yaml") + " --quiet --out " + tmp.file("c"));
+  ASSERT_EQ(c.code, 0) << c.out;
+  ASSERT_EQ(run(tiny_generate(guided + " --seed 4", tmp.file("d"))).code, 0);
+  for (const char* f : {"motion.npy", "joints.npy", "trajectory_1.csv"}) {
+    const std::string a = file_bytes(tmp.file(std::string("a/") + f));
+    ASSERT_GT(a.size(), 100u) << f;
+    EXPECT_EQ(a, file_bytes(tmp.file(std::string("b/") + f))) << f;
+    EXPECT_EQ(a, file_bytes(tmp.file(std::string("c/") + f))) << f;
+  }
+  EXPECT_NE(file_bytes(tmp.file("a/motion.npy")), file_bytes(tmp.file("d/motion.npy")));
+  const auto ra = lf::io::read_json(tmp.file("a/report.json")), rc = lf::io::read_json(tmp.file("c/report.json"));
+  EXPECT_EQ(ra.at("metrics").dump(-1), rc.at("metrics").dump(-1));
+  EXPECT_EQ(ra.at("config").dump(-1), rc.at("config").dump(-1));
+  // Provenance: seed, versions with the commit, device and the resolved config are recorded.
+  EXPECT_EQ(ra.at("seed").as_int(), 3);
+  EXPECT_EQ(lf::io::read_json(tmp.file("d/report.json")).at("seed").as_int(), 4);
+  EXPECT_EQ(ra.at("device").as_string(), "cpu");
+  EXPECT_FALSE(ra.at("versions").at("git_commit").as_string().empty());
+  EXPECT_FALSE(ra.at("versions").at("libtorch").as_string().empty());
+  EXPECT_EQ(ra.at("config").at("length").as_int(), 30);
 }
 
 TEST(Cli, WrittenFilesReadBackWithNumpyAndPythonsJson) {
