@@ -51,6 +51,7 @@ C resolve(const AblateConfig& cfg, const AblateCell& cell, std::vector<std::stri
 std::vector<std::string> generate_files(const GenerateConfig& g) {
   std::vector<std::string> f = g.trajectory;
   f.push_back(g.assets.checkpoint);
+  f.push_back(g.plan);
   return f;
 }
 
@@ -251,17 +252,24 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
   } else if (metrics.is_object()) {
     per.push_back(&metrics);
   }
-  for (const io::Json* m : per) {
-    for (const auto& kv : m->as_object()) {
+  // Numbers and number lists (their mean) at the top level, and the constraints' as plan_<k> / zones_<k>.
+  auto take = [&](const io::Json& obj, const std::string& prefix) {
+    for (const auto& kv : obj.as_object()) {
       const io::Json& v = kv.second;
       if (v.is_number()) {
-        out[kv.first].push_back(v.as_number());
+        out[prefix + kv.first].push_back(v.as_number());
       } else if (v.is_array() && !v.as_array().empty() && v[0].is_number()) {
         double s = 0;
         for (const auto& x : v.as_array()) s += x.as_number();
-        out[kv.first].push_back(s / static_cast<double>(v.as_array().size()));
+        out[prefix + kv.first].push_back(s / static_cast<double>(v.as_array().size()));
       }
     }
+  };
+  for (const io::Json* m : per) {
+    take(*m, "");
+    if (m->contains("constraints"))
+      for (const char* part : {"plan", "zones"})
+        if (m->at("constraints").contains(part)) take(m->at("constraints").at(part), std::string(part) + "_");
   }
   for (int64_t i = 0; i < samples; ++i) out["sample_s"].push_back(sample_s / static_cast<double>(samples));
   return out;

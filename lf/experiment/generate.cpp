@@ -42,6 +42,10 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.group("guidance", guidance, "Leader-Follower guidance (used when trajectory is set; docs/guidance.md)");
   v.field("trajectory", trajectory,
           {"leader root-path file(s) .csv/.json/.npy: one for leader 1|2, two (person 1, 2) for both; [] = text only"});
+  v.field("plan", plan,
+          {"joint contact / avoidance plan, JSON like InterControl's all_plans.json (docs/guidance.md); \"\" = none"});
+  v.field("plan_index", plan_index, {"which plan of the plan file", Range{0, 1.0e9}});
+  v.field("zones", zones, {"keep-out zones on the floor: \"circle X Z R\" or \"polygon X1 Z1 X2 Z2 X3 Z3 ...\" (metres)"});
   v.field("text", text, {"the prompt"});
   v.field("length", length, {"frames to generate (30 fps)", Range{1, 5000}});
   v.field("num_samples", num_samples, {"samples per prompt", Range{1, 1024}});
@@ -61,6 +65,7 @@ void GenerateConfig::validate() const {
     LF_CHECK(trajectory.size() == want, "trajectory: got {} file(s) for guidance.pace.leader \"{}\", expected {}",
              trajectory.size(), guidance.pace.leader, want);
   }
+  for (size_t i = 0; i < zones.size(); ++i) guidance::parse_zone(zones[i], fmt::format("zones[{}]", i));
 }
 
 io::Json versions_json() {
@@ -114,6 +119,15 @@ std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length, std::v
   return targets;
 }
 
+guidance::Constraints GenerationSession::read_constraints(int64_t length) const {
+  guidance::Constraints c;
+  if (!cfg_.plan.empty()) c = guidance::read_plan(cfg_.plan, cfg_.plan_index).constraints;
+  for (size_t i = 0; i < cfg_.zones.size(); ++i)
+    c.zones.push_back(guidance::parse_zone(cfg_.zones[i], fmt::format("zones[{}]", i)));
+  guidance::check_constraints(c, length, cfg_.plan.empty() ? "zones" : cfg_.plan);
+  return c;
+}
+
 namespace {
 /// Initial noise must be finite: NaN/Inf would run the whole sampler to a diverged sample.
 /// `what` names the input (the NPY file, or "initial noise x_T" for the C++ API).
@@ -129,7 +143,7 @@ void check_finite_noise(const torch::Tensor& x_T, const std::string& what) {
 
 GenerateResult GenerationSession::run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
                                       const std::vector<LeaderTarget>& targets, uint64_t seed,
-                                      const ProgressFn& progress) {
+                                      const ProgressFn& progress, const guidance::Constraints& constraints) {
   const int64_t n = static_cast<int64_t>(texts.size());
   LF_CHECK(n >= 1 && x_T.dim() == 3 && x_T.size(0) == n && x_T.size(2) == 2 * motion::kFeatDim,
            "generate: initial noise: got {}, expected ({}, T, {})", detail::shape_str(x_T.sizes().vec()), n,
@@ -138,6 +152,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   LF_CHECK(length >= 1 && length <= cfg_.model.max_len, "generate: length: got {}, expected 1..{}", length,
            cfg_.model.max_len);
   check_finite_noise(x_T, "generate: initial noise x_T");
+  guidance::check_constraints(constraints, length, "generate: constraints");
   for (const auto& t : targets)
     guidance::check_target(t.trajectory, length, guidance::kDefaultFps,
                            fmt::format("generate: the target of person {}", t.person + 1));
@@ -180,7 +195,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   diffusion::SampleOptions opt;
   const auto sched = diffusion::sampling_schedule(cfg_.diffusion);
   std::unique_ptr<guidance::GuidanceChain> chain;
-  if (!targets.empty()) {
+  if (!targets.empty() || !constraints.empty()) {
     std::vector<guidance::Trajectory> per_sample;
     for (int64_t k = 0; k < n; ++k)
       for (const auto& t : targets) per_sample.push_back(t.trajectory);
@@ -190,7 +205,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
       r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
     }
     chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, *norm_, sched.timestep_map,
-                                                      cfg_.diffusion.diffusion_steps, seed + 1);
+                                                      cfg_.diffusion.diffusion_steps, seed + 1, constraints);
     opt.hooks.push_back(chain.get());
   }
   Timer step_timer;
@@ -218,6 +233,18 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
               : ""));
   if (chain) r.guidance_steps = chain->stats();
   r.metrics = generation_metrics(r.joints, r.targets, cfg_.guidance.adapter.capsules);
+  if (!constraints.empty()) {
+    r.metrics.set("constraints", constraint_metrics(r.joints, constraints));
+    if (r.metrics.contains("per_sample")) {  // each sample's own, for lf ablate's replications
+      io::Json per = io::Json::array();
+      for (int64_t k = 0; k < n; ++k) {
+        io::Json one = r.metrics.at("per_sample")[static_cast<size_t>(k)];
+        one.set("constraints", constraint_metrics(r.joints.slice(0, k, k + 1), constraints));
+        per.push_back(one);
+      }
+      r.metrics.set("per_sample", per);
+    }
+  }
   if (chain) r.metrics.set("guidance", guidance_stats_json(r.guidance_steps));
   return r;
 }
@@ -236,7 +263,8 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
     x_T = lf::randn({n, cfg.length, f}, gen);
   }
   std::vector<std::string> texts(static_cast<size_t>(n), cfg.text);
-  GenerateResult r = session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress);
+  const auto constraints = session.read_constraints(cfg.length);
+  GenerateResult r = session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress, constraints);
   r.notes.insert(r.notes.begin(), read_notes.begin(), read_notes.end());
   return r;
 }

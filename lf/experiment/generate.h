@@ -20,6 +20,7 @@
 #include "lf/diffusion/config.h"
 #include "lf/experiment/metrics.h"
 #include "lf/guidance/config.h"
+#include "lf/guidance/constraints.h"
 #include "lf/io/json.h"
 #include "lf/model/inference.h"
 #include "lf/model/config.h"
@@ -45,6 +46,11 @@ struct GenerateConfig : Config {
   /// Leader root-path files (docs/trajectories.md): one for guidance.pace.leader 1 or 2, two
   /// (person 1's, person 2's) for "both"; empty = text-only generation (no guidance).
   std::vector<std::string> trajectory;
+  /// A joint contact / avoidance plan file (JSON, lf/guidance/constraints.h) and which of its plans.
+  std::string plan;
+  int64_t plan_index = 0;
+  /// Keep-out zones, "circle X Z R" or "polygon X1 Z1 X2 Z2 X3 Z3 ..." (metres, the trajectory's frame).
+  std::vector<std::string> zones;
   std::string text = "Two people are dancing together.";
   int64_t length = 210;       ///< frames at 30 fps
   int64_t num_samples = 1;
@@ -92,12 +98,15 @@ class GenerationSession {
   /// The config's trajectory files resampled to `length` (empty: text only). `notes` (optional)
   /// receives what reading them found (a path stretched in time).
   std::vector<LeaderTarget> read_targets(int64_t length, std::vector<std::string>* notes = nullptr) const;
+  /// The config's plan and zones (empty: none), checked against `length`.
+  guidance::Constraints read_constraints(int64_t length) const;
   /// One batch: texts (N), x_T (N, T, 524) normalised initial noise, leader targets shared by all
   /// N (T rows each; empty = text only). `seed` seeds the sampler's noise (DDPM / eta > 0) and,
   /// as seed + 1, the guidance chain. Each target passes guidance::check_target (T rows, finite,
   /// a speed a person can move at).
   GenerateResult run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
-                     const std::vector<LeaderTarget>& targets, uint64_t seed, const ProgressFn& progress = nullptr);
+                     const std::vector<LeaderTarget>& targets, uint64_t seed, const ProgressFn& progress = nullptr,
+                     const guidance::Constraints& constraints = {});
   const GenerateConfig& config() const { return cfg_; }
 
  private:

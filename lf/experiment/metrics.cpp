@@ -156,11 +156,62 @@ io::Json generation_metrics(const torch::Tensor& joints, const std::vector<Leade
   return m;
 }
 
+io::Json constraint_metrics(const torch::Tensor& joints, const guidance::Constraints& constraints) {
+  LF_CHECK(joints.dim() == 5, "constraint_metrics: joints: got {}, expected (N, 2, T, 22, 3)",
+           detail::shape_str(joints.sizes().vec()));
+  constexpr double kNear = 0.05, kFar = 0.20;  // satisfied within 5 cm / 20 cm
+  const auto j = joints.to(torch::kCPU, torch::kFloat64);
+  io::Json out = io::Json::object();
+  if (!constraints.contacts.empty()) {
+    torch::Tensor range;
+    auto v = guidance::contact_violation(j, constraints.contacts, &range);  // (N, R, T)
+    auto cover = range.unsqueeze(0).expand_as(v);
+    auto inside = v.masked_select(cover);
+    io::Json plan = io::Json::object(), rows = io::Json::array();
+    const bool any = inside.numel() > 0;
+    plan.set("error_m", any ? inside.mean().item<double>() : 0.0);
+    plan.set("satisfied_5cm", any ? (inside <= kNear).to(torch::kFloat64).mean().item<double>() : 1.0);
+    plan.set("satisfied_20cm", any ? (inside <= kFar).to(torch::kFloat64).mean().item<double>() : 1.0);
+    plan.set("max_error_m", any ? inside.max().item<double>() : 0.0);
+    for (size_t r = 0; r < constraints.contacts.size(); ++r) {
+      const auto& c = constraints.contacts[r];
+      auto vr = v.select(1, static_cast<int64_t>(r)).masked_select(range[static_cast<int64_t>(r)].unsqueeze(0).expand({v.size(0), -1}));
+      io::Json row = io::Json::object();
+      row.set("joint1", c.joint1);
+      row.set("joint2", c.joint2);
+      row.set("start", c.start);
+      row.set("end", c.end);
+      row.set("type", c.together ? 1 : 0);
+      row.set("dist_m", c.dist_m);
+      row.set("error_m", vr.numel() ? vr.mean().item<double>() : 0.0);
+      row.set("satisfied_5cm", vr.numel() ? (vr <= kNear).to(torch::kFloat64).mean().item<double>() : 1.0);
+      rows.push_back(row);
+    }
+    plan.set("rows", rows);
+    out.set("plan", plan);
+  }
+  if (!constraints.zones.empty()) {
+    auto depth = std::get<0>(guidance::zone_depth(j, constraints.zones).max(-1));  // (N, 2, T) deepest joint
+    auto in = depth > 0;
+    io::Json z = io::Json::object(), frames = io::Json::array();
+    for (int64_t p = 0; p < 2; ++p)
+      frames.push_back(in.select(1, p).sum(-1).to(torch::kFloat64).mean().item<double>());
+    auto d = depth.masked_select(in);
+    z.set("frames_inside", frames);
+    z.set("max_depth_m", d.numel() ? d.max().item<double>() : 0.0);
+    z.set("mean_depth_m", d.numel() ? d.mean().item<double>() : 0.0);
+    out.set("zones", z);
+  }
+  return out;
+}
+
 io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
   io::Json out = io::Json::object(), list = io::Json::array();
   int64_t replaced = 0, optimised = 0, runs = 0, coll_before = 0, coll_after = 0;
   double first_err = -1, last_err = -1;
-  bool any_pace = false, any_adapter = false;
+  bool any_pace = false, any_adapter = false, any_constraints = false;
+  int64_t c_runs = 0;
+  double c_first = -1, c_last = -1;
   for (const auto& s : steps) {
     io::Json r = io::Json::object();
     r.set("term", s.term);
@@ -179,6 +230,15 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
       optimised += s.optimised;
       if (first_err < 0) first_err = s.traj_err_before_m;
       last_err = s.optimised ? s.traj_err_after_m : s.traj_err_before_m;
+    } else if (s.term == "constraints") {
+      any_constraints = true;
+      r.set("contact_error_before_m", s.loss_before);
+      r.set("contact_error_after_m", s.loss_after);
+      r.set("zone_frames_before", s.collision_frames_before);
+      r.set("zone_frames_after", s.collision_frames_after);
+      ++c_runs;
+      if (c_first < 0) c_first = s.loss_before;
+      c_last = s.loss_after;
     } else {
       any_adapter = true;
       r.set("collision_frames_before", s.collision_frames_before);
@@ -197,6 +257,13 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
     p.set("traj_err_first_m", first_err);
     p.set("traj_err_last_m", last_err);
     out.set("pace", p);
+  }
+  if (any_constraints) {
+    io::Json c = io::Json::object();
+    c.set("runs", c_runs);
+    c.set("contact_error_first_m", c_first);
+    c.set("contact_error_last_m", c_last);
+    out.set("constraints", c);
   }
   if (any_adapter) {
     io::Json a = io::Json::object();

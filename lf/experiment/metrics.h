@@ -11,6 +11,7 @@
 
 #include "lf/motion/capsule.h"
 #include "lf/guidance/config.h"
+#include "lf/guidance/constraints.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/io/json.h"
 
@@ -38,6 +39,14 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
 io::Json generation_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
                             const motion::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
 
+/// The constraints' measures over N pairs, joints (N, 2, T, 22, 3): "plan" (with contact rows):
+/// error_m (mean violation over the rows' frames), satisfied_5cm / satisfied_20cm (share of those
+/// row-frames within 5 / 20 cm of the wanted distance; InterControl's interaction threshold is 20 cm),
+/// max_error_m, and "rows" [{joint1, joint2, start, end, type, dist_m, error_m, satisfied_5cm}];
+/// "zones" (with zones): frames_inside [p1, p2] (frames with any joint inside a zone, mean over
+/// samples), max_depth_m, mean_depth_m (over the frames inside).
+io::Json constraint_metrics(const torch::Tensor& joints, const guidance::Constraints& constraints);
+
 /// One line for people, the path error never without its cost: "leader 1: avg_err 0.043 m, foot
 /// skating 0.12, bone-length std 0.41 cm | person 2: foot skating 0.10 | penetration 3/150 frames"
 /// (per person when no leader). `metrics` as generation_metrics returns it (sample means for N > 1).
@@ -46,8 +55,8 @@ std::string metrics_summary(const io::Json& metrics);
 /// The guidance terms' per-step records as a JSON array (term-specific fields only: pace records
 /// carry trajectory errors, adapter records collision counts), plus per-term totals:
 /// {"steps": [...], "pace": {replaced_steps, optimised_steps, traj_err_first_m, traj_err_last_m},
-///  "adapter": {runs, collision_frames_before, collision_frames_after}} (a term's entry only if
-/// it left records).
+///  "adapter": {runs, collision_frames_before, collision_frames_after}, "constraints": {runs,
+///  contact_error_first_m, contact_error_last_m}} (a term's entry only if it left records).
 io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps);
 
 }  // namespace lf::experiment

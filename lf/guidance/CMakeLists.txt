@@ -3,6 +3,8 @@ lf_add_library(guidance
     adapter.cpp
     chain.cpp
     config.cpp
+    constraint_io.cpp
+    constraints.cpp
     ksa_losses.cpp
     ksa_objective.cpp
     pace_controller.cpp

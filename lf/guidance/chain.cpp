@@ -33,13 +33,21 @@ PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std:
 
 GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
                              const lf::motion::Normalizer& normalizer, const std::vector<int64_t>& timestep_map,
-                             int64_t diffusion_steps, uint64_t seed) {
-  if (cfg.pace.enabled) {
+                             int64_t diffusion_steps, uint64_t seed, const Constraints& constraints) {
+  const bool guided = !trajectories.empty();
+  if (cfg.pace.enabled && guided) {
     pace_ = std::make_unique<PaceController>(cfg.pace, make_targets(trajectories, cfg.pace.leader, batch), normalizer,
                                              timestep_map, diffusion_steps, seed);
     terms_.push_back(pace_.get());
   }
-  if (cfg.adapter.enabled) {
+  if (cfg.constraints.enabled && !constraints.empty()) {
+    const auto leaders = leader_persons(cfg.pace.leader);
+    const int64_t leader = pace_ && leaders.size() == 1 ? leaders.front() : -1;
+    constraints_ = std::make_unique<ConstraintTerm>(cfg.constraints, constraints, normalizer, timestep_map,
+                                                    diffusion_steps, leader);
+    terms_.push_back(constraints_.get());
+  }
+  if (cfg.adapter.enabled && guided) {
     auto leaders = leader_persons(cfg.pace.leader);
     LF_CHECK(leaders.size() == 1, "adapter.enabled: the adapter needs one leader and one follower, got pace.leader "
                                   "\"{}\"; set pace.leader to 1 or 2 or disable the adapter",
@@ -60,6 +68,7 @@ void GuidanceChain::after_model(lf::diffusion::StepState& s) {
 std::vector<StepStats> GuidanceChain::stats() const {
   std::vector<StepStats> all;
   if (pace_) all = pace_->stats();
+  if (constraints_) all.insert(all.end(), constraints_->stats().begin(), constraints_->stats().end());
   if (adapter_) all.insert(all.end(), adapter_->stats().begin(), adapter_->stats().end());
   std::stable_sort(all.begin(), all.end(),
                    [](const StepStats& a, const StepStats& b) { return a.iteration < b.iteration; });

@@ -1,6 +1,7 @@
-// lf/guidance/chain.h — GuidanceChain: the StepHook that owns the enabled Leader–Follower terms in
-// order (Pace Controller, then Kinematic Synchronization Adapter), built from a GuidanceConfig, the
-// leader targets and the Normalizer, and gathers their per-step statistics. With every term
+// lf/guidance/chain.h — GuidanceChain: the StepHook that owns the enabled guidance terms in order
+// (Pace Controller, the constraint term, then the Kinematic Synchronization Adapter), built from a
+// GuidanceConfig, the leader targets, the constraints and the Normalizer, and gathers their per-step
+// statistics. With every term
 // disabled it does nothing (the sampler's output is bit-identical to unguided sampling).
 #pragma once
 
@@ -13,6 +14,7 @@
 #include "lf/diffusion/sampler.h"
 #include "lf/guidance/adapter.h"
 #include "lf/guidance/config.h"
+#include "lf/guidance/constraints.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/motion/normalizer.h"
@@ -25,10 +27,11 @@ PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std:
 
 class GuidanceChain : public lf::diffusion::StepHook {
  public:
-  /// timestep_map: the sampling schedule's k -> original t; diffusion_steps: the training T.
+  /// timestep_map: the sampling schedule's k -> original t; diffusion_steps: the training T. With no
+  /// trajectories the Pace Controller and the adapter are left out (constraints only).
   GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
                 const lf::motion::Normalizer& normalizer, const std::vector<int64_t>& timestep_map,
-                int64_t diffusion_steps, uint64_t seed = 0);
+                int64_t diffusion_steps, uint64_t seed = 0, const Constraints& constraints = {});
 
   void before_model(lf::diffusion::StepState& s) override;
   void after_model(lf::diffusion::StepState& s) override;
@@ -36,12 +39,14 @@ class GuidanceChain : public lf::diffusion::StepHook {
   bool empty() const { return terms_.empty(); }
   PaceController* pace() { return pace_.get(); }  ///< null when disabled
   Adapter* adapter() { return adapter_.get(); }   ///< null when disabled
+  ConstraintTerm* constraints() { return constraints_.get(); }  ///< null without constraints
   /// Every term's records in step order (pace before adapter within a step).
   std::vector<StepStats> stats() const;
 
  private:
   std::unique_ptr<PaceController> pace_;
   std::unique_ptr<Adapter> adapter_;
+  std::unique_ptr<ConstraintTerm> constraints_;
   std::vector<lf::diffusion::StepHook*> terms_;  ///< enabled terms, in order
 };
 

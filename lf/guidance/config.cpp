@@ -145,9 +145,37 @@ void AdapterConfig::validate() const {
            "lambda_velocity, push_m >= 0");
 }
 
+void ConstraintConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("enabled", enabled, {"steer toward the plan's joint contacts / distances and out of the keep-out zones (when given)"});
+  v.field("window", window, {"steps where it acts {hi, lo}, as pace.window", lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("window_unit", window_unit, {"unit of window", {}, {"fraction", "step"}});
+  v.field("weight", weight, {"fraction of each violation corrected per step (1 = projected at once)", lf::Range{0, 1}});
+  v.field("body_share", body_share,
+          {"share of a contact correction made by moving the whole body horizontally (the rest moves the limb by "
+           "inverse kinematics on its chain, bone lengths kept); a guided leader's body share goes to its partner",
+           lf::Range{0, 1}});
+  v.field("smooth_sigma", smooth_sigma, {"Gaussian smoothing of the corrections over frames (0 = per frame)", lf::Range{0, 1000}});
+  v.field("zone_margin", zone_margin, {"clearance kept from a zone's edge (m)", lf::Range{0, 10}});
+  v.field("min_root_distance", min_root_distance,
+          {"with a plan: keep the pelvises this far apart horizontally, except in the frames of a row that brings a "
+           "pelvis or spine joint together (InterControl's collision term; 0 = off)", lf::Range{0, 10}});
+  v.field("min_step", min_step, {"acts at respaced steps k >= this (0 = to the end)", lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("carry_edit", carry_edit, {"as pace.carry_edit: the x0 edit also moves x_t by sqrt(abar) times it"});
+}
+
+void ConstraintConfig::validate() const {
+  check_choice("constraints.window_unit", window_unit, {"fraction", "step"});
+  check_window("constraints", window, window_unit);
+  LF_CHECK(weight >= 0 && weight <= 1 && body_share >= 0 && body_share <= 1 && smooth_sigma >= 0 && zone_margin >= 0 &&
+               min_root_distance >= 0 && min_step >= 0,
+           "constraints: weight and body_share must be in [0, 1], smooth_sigma, zone_margin, min_root_distance and "
+           "min_step >= 0");
+}
+
 void GuidanceConfig::visit_fields(lf::FieldVisitor& v) {
   v.group("pace", pace, "Pace Controller (leader)");
   v.group("adapter", adapter, "Kinematic Synchronization Adapter (follower)");
+  v.group("constraints", constraints, "joint contact plans and keep-out zones (used with a plan or zones)");
 }
 
 std::vector<bool> window_steps(const std::vector<double>& window, const std::string& window_unit,

@@ -66,9 +66,27 @@ struct AdapterConfig : lf::Config {
   void validate() const override;
 };
 
+/// The constraint term (lf/guidance/constraints.h): joint contact / avoidance plans and keep-out
+/// zones. It acts only when the generation has a plan or zones.
+struct ConstraintConfig : lf::Config {
+  bool enabled = true;
+  std::vector<double> window{1.0, 0.0};    ///< {hi, lo} (same units as window_unit); default: every step
+  std::string window_unit = "fraction";    ///< "fraction" | "step"
+  double weight = 1.0;                     ///< fraction of each violation corrected per step
+  double body_share = 0.5;                 ///< share of a contact correction made by moving the whole body (horizontally)
+  double smooth_sigma = 1;                 ///< Gaussian smoothing of the corrections over frames (0 = per frame)
+  double zone_margin = 0.05;               ///< zones are kept clear by this much more (m)
+  double min_root_distance = 0.5;          ///< with a plan, pelvises are kept this far apart horizontally (InterControl's 0.5 m; 0 = off)
+  int64_t min_step = 0;                    ///< acts at respaced steps k >= this (the last ones stay the network's)
+  bool carry_edit = true;                  ///< as pace.carry_edit
+  void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+};
+
 struct GuidanceConfig : lf::Config {
   PaceControllerConfig pace;
   AdapterConfig adapter;
+  ConstraintConfig constraints;
   void visit_fields(lf::FieldVisitor& v) override;
 };
 
@@ -79,7 +97,7 @@ std::vector<bool> window_steps(const std::vector<double>& window, const std::str
 
 /// One record per term and step that did something.
 struct StepStats {
-  std::string term;               ///< "pace" | "adapter"
+  std::string term;               ///< "pace" | "adapter" | "constraints"
   int64_t iteration = 0, k = 0, t = 0;
   bool replaced = false;          ///< pace: x_t replacement ran at this step
   bool optimised = false;         ///< x0 optimisation ran at this step
@@ -87,7 +105,7 @@ struct StepStats {
   double loss_after = 0;
   double traj_err_before_m = 0;   ///< pace: mean root distance to the target over constrained frames
   double traj_err_after_m = 0;
-  int64_t collision_frames_before = 0;  ///< adapter: colliding frames summed over the batch
+  int64_t collision_frames_before = 0;  ///< adapter: colliding frames summed over the batch; constraints: frames in a zone
   int64_t collision_frames_after = 0;
 };
 

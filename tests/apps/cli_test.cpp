@@ -344,6 +344,39 @@ TEST(Cli, APathStretchedToTheLengthIsNotedOnScreenAndInTheReport) {
   EXPECT_NE(lf::io::read_json(out + "/report.json").at("notes")[0].as_string().find(note), std::string::npos);
 }
 
+TEST(Cli, APlanAndAZoneAreMetOnTheTinyModelAndNotWithoutTheTerm) {
+  lf::test::TempDir tmp;
+  const std::string plan = tmp.file("plan.json");
+  std::ofstream(plan) << R"({"steps": [[20, 21, 5, 25, 1, 0.05], [15, 15, 30, 50, 0, 1.5]]})";
+  const std::string args = "--plan " + plan + " --zones 'circle 0 0 0.6'";
+  RunResult on = run(tiny_generate(args, tmp.file("on")));
+  ASSERT_EQ(on.code, 0) << on.out;
+  RunResult off = run(tiny_generate(args + " --set guidance.constraints.enabled=false", tmp.file("off")));
+  ASSERT_EQ(off.code, 0) << off.out;
+  const auto m_on = lf::io::read_json(tmp.file("on/report.json")).at("metrics");
+  const auto m_off = lf::io::read_json(tmp.file("off/report.json")).at("metrics");
+  const double err_on = m_on.at("constraints").at("plan").at("error_m").as_number();
+  const double err_off = m_off.at("constraints").at("plan").at("error_m").as_number();
+  EXPECT_LT(err_on, 0.5 * err_off) << err_on << " vs " << err_off;
+  auto inside = [](const lf::io::Json& m) {
+    const auto& f = m.at("constraints").at("zones").at("frames_inside");
+    return f[0].as_number() + f[1].as_number();
+  };
+  EXPECT_GE(inside(m_off), 8);  // person 1 starts at the zone's centre
+  EXPECT_LE(inside(m_on), 0.25 * inside(m_off));
+  EXPECT_EQ(m_on.at("constraints").at("plan").at("rows").as_array().size(), 2u);
+  EXPECT_EQ(m_on.at("guidance").at("constraints").at("runs").as_int(), 50);  // every step of DDIM-50
+  EXPECT_FALSE(m_off.at("guidance").contains("constraints"));
+  // A plan index beyond the file: one line naming the file, exit 2, nothing written.
+  RunResult bad = run(tiny_generate("--plan " + plan + " --plan-index 5", tmp.file("bad")));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find(plan + ": plan index 5 is outside the file's 1 plan(s)"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(tmp.file("bad")));
+  RunResult zone = run(tiny_generate("--zones 'circle 0 0'", tmp.file("bad")));
+  EXPECT_EQ(zone.code, 2);
+  EXPECT_NE(zone.out.find("zones[0]: \"circle 0 0\": expected \"circle X Z R\""), std::string::npos) << zone.out;
+}
+
 TEST(Cli, OddPromptsAreNotedOrRefusedAndTheReportStaysValidJson) {
   lf::test::TempDir tmp;
   auto gen = [&](const std::string& text_arg, const std::string& out) {

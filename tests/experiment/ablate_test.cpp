@@ -80,6 +80,18 @@ TEST(Ablate, MetricValuesPerSampleAndPersonMeans) {
   auto w = metric_values(two, 4.0, 2);
   EXPECT_EQ(w.at("avg_err_m"), (std::vector<double>{0.1, 0.3}));
   EXPECT_EQ(w.at("sample_s"), (std::vector<double>{2.0, 2.0}));
+  // The constraint term's measures come as plan_<k> / zones_<k>, sweepable like the rest.
+  io::Json plan = io::Json::object(), zones = io::Json::object(), cons = io::Json::object();
+  plan.set("error_m", 0.04);
+  plan.set("rows", io::Json::array());
+  zones.set("frames_inside", io::Json::array_of(std::vector<double>{2, 4}));
+  cons.set("plan", plan);
+  cons.set("zones", zones);
+  m.set("constraints", cons);
+  auto c = metric_values(m, 3.0, 1);
+  EXPECT_EQ(c.at("plan_error_m"), (std::vector<double>{0.04}));
+  EXPECT_EQ(c.at("zones_frames_inside"), (std::vector<double>{3.0}));
+  EXPECT_EQ(c.count("plan_rows"), 0u);
 }
 
 TEST(Tables, IntervalFormat) {

@@ -1,4 +1,5 @@
 lf_add_test(lf_trajectory_tests SOURCES trajectory_test.cpp DEPS lf::guidance LABELS unit)
+lf_add_test(lf_constraints_tests SOURCES constraints_test.cpp DEPS lf::guidance LABELS unit)
 lf_add_test(lf_capsule_tests SOURCES capsule_test.cpp DEPS lf::guidance LABELS unit)
 lf_add_test(lf_body_terms_tests SOURCES body_terms_test.cpp DEPS lf::guidance lf::eval lf::io LABELS golden)
 lf_add_test(lf_pace_tests SOURCES pace_test.cpp DEPS lf::guidance lf::eval lf::model lf::io LABELS golden

@@ -1,0 +1,15 @@
+# The constraint term (docs/guidance.md "Contact plans and keep-out zones"): its weight x its window on
+# the first five plans of InterControl's all_plans.json, built-in model:
+#   lf ablate --config configs/ablate/plan_weight_window.yaml --out out/ablate/plan
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people face each other and shake hands
+  - plan=../shared/data/interaction_plans/all_plans.json
+grid:
+  - "guidance.constraints.weight = 0 | 0.5 | 1"
+  - "guidance.constraints.window = [1.0, 0.0] | [0.7, 0.3]"
+  - "plan_index = 0 | 1 | 2 | 3 | 4"
+seeds: [0]
+metrics: [plan_error_m, plan_satisfied_5cm, plan_satisfied_20cm, foot_skating_ratio, bone_length_std_m, penetration_frames, sample_s]
+plot_axis: guidance.constraints.weight
