@@ -2,7 +2,10 @@
 """Writes the walking-speed evaluation paths of docs/guidance.md into configs/trajectories/walk/:
 150 frames (5 s at 30 fps), constant speed along each curve, in the canonical frame (start at the
 origin heading +Z). Each path also comes shifted 1.2 m to +X (person 1's left), for leader 2,
-who starts beside person 1. Needs only numpy:  python3 scripts/make_walk_paths.py"""
+who starts beside person 1. `--long` writes only the 60 s take's path instead: loop_60s.csv, 1800
+frames at 1.0 m/s around a 4 m radius circle (2.4 laps; docs/guidance.md "Long takes").
+Needs only numpy:  python3 scripts/make_walk_paths.py [--long]"""
+import sys
 import os
 import numpy as np
 
@@ -39,7 +42,22 @@ def constant_speed(p):
     return np.stack([np.interp(u, s, p[:, 0]), np.interp(u, s, p[:, 1])], 1), s[-1]
 
 
-if __name__ == "__main__":
+def long_loop(frames=1800, speed=1.0, radius=4.0):
+    th = speed * np.arange(frames) / FPS / radius  # starts at the origin heading +Z, turning to +X
+    return np.stack([radius - radius * np.cos(th), radius * np.sin(th)], 1)
+
+
+if __name__ == "__main__" and "--long" in sys.argv:
+    pts = long_loop()
+    path = os.path.join(OUT, "loop_60s.csv")
+    with open(path, "w") as f:
+        f.write(f"# loop_60s: {len(pts)} frames (60 s) at 1.0 m/s around a 4 m radius circle; made by "
+                "scripts/make_walk_paths.py --long\n")
+        f.write("x,z\n")
+        for x, z in pts:
+            f.write(f"{x:.4f},{z:.4f}\n")
+    print(path)
+elif __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     for name in ["s_curve", "figure_eight", "spiral", "zigzag", "line"]:
         pts, length = constant_speed(curve(name))

@@ -24,4 +24,8 @@ diffusion:
   cfg_weight: 3.5
 text: two people walk together, one leading the other.
 length: 150
+# Beyond 150 frames (the clips it was trained on are at most 160): windows of 150, 30 shared.
+long_take:
+  window: 150
+  overlap: 30
 seed: 0

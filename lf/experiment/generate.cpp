@@ -1,4 +1,5 @@
 #include "lf/experiment/generate.h"
+#include "lf/experiment/long_take.h"
 
 #include <unistd.h>
 
@@ -46,6 +47,7 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
           {"joint contact / avoidance plan, JSON like InterControl's all_plans.json (docs/guidance.md); \"\" = none"});
   v.field("plan_index", plan_index, {"which plan of the plan file", Range{0, 1.0e9}});
   v.field("zones", zones, {"keep-out zones on the floor: \"circle X Z R\" or \"polygon X1 Z1 X2 Z2 X3 Z3 ...\" (metres)"});
+  v.group("long_take", long_take, "lengths beyond one window: overlapping windows, each inpainted from the last");
   v.field("text", text, {"the prompt"});
   v.field("length", length, {"frames to generate (30 fps)", Range{1, 5000}});
   v.field("num_samples", num_samples, {"samples per prompt", Range{1, 1024}});
@@ -55,8 +57,26 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.field("threads", threads, {"CPU intra-op threads (0 = default)", Range{0, 1024}});
 }
 
+void LongTakeConfig::visit_fields(FieldVisitor& v) {
+  v.field("window", window, {"frames per window (at most model.max_len); a longer length is generated in windows",
+                             Range{2, 5000}});
+  v.field("overlap", overlap, {"frames each window shares with the previous one", Range{0, 4999}});
+  v.field("inpaint", inpaint, {"condition each window's overlap on the previous window (false: independent windows, "
+                               "joined end to start)"});
+}
+
+void LongTakeConfig::validate() const {
+  LF_CHECK(overlap < window, "long_take.overlap: got {}, expected fewer than long_take.window = {} frames", overlap,
+           window);
+}
+
 void GenerateConfig::validate() const {
-  LF_CHECK(length <= model.max_len, "length: got {}, expected at most model.max_len = {}", length, model.max_len);
+  LF_CHECK(length <= model.max_len || long_take.window <= model.max_len,
+           "length: got {}, expected at most model.max_len = {} (or long_take.window <= it)", length, model.max_len);
+  LF_CHECK(length <= long_take.window || long_take.window <= model.max_len,
+           "long_take.window: got {}, expected at most model.max_len = {}", long_take.window, model.max_len);
+  LF_CHECK(length <= long_take.window || noise.empty(), "noise: a long take (length {} > long_take.window {}) draws "
+           "its noise per window from the seed; remove noise", length, long_take.window);
   LF_CHECK(model.input_dim == motion::kFeatDim, "model.input_dim: got {}, expected {} (InterGen's feature layout)",
            model.input_dim, motion::kFeatDim);
   if (!trajectory.empty()) {
@@ -143,7 +163,8 @@ void check_finite_noise(const torch::Tensor& x_T, const std::string& what) {
 
 GenerateResult GenerationSession::run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
                                       const std::vector<LeaderTarget>& targets, uint64_t seed,
-                                      const ProgressFn& progress, const guidance::Constraints& constraints) {
+                                      const ProgressFn& progress, const RunExtras& extras) {
+  const auto& constraints = extras.constraints;
   const int64_t n = static_cast<int64_t>(texts.size());
   LF_CHECK(n >= 1 && x_T.dim() == 3 && x_T.size(0) == n && x_T.size(2) == 2 * motion::kFeatDim,
            "generate: initial noise: got {}, expected ({}, T, {})", detail::shape_str(x_T.sizes().vec()), n,
@@ -208,6 +229,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
                                                       cfg_.diffusion.diffusion_steps, seed + 1, constraints);
     opt.hooks.push_back(chain.get());
   }
+  for (auto* h : extras.hooks) opt.hooks.push_back(h);
   Timer step_timer;
   const int64_t total = static_cast<int64_t>(sched.timestep_map.size());
   opt.on_step = [&](const diffusion::StepState& s) {
@@ -254,17 +276,23 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   const int64_t n = cfg.num_samples, f = 2 * motion::kFeatDim;
   std::vector<std::string> read_notes;
   auto targets = session.read_targets(cfg.length, &read_notes);
-  torch::Tensor x_T;
-  if (!cfg.noise.empty()) {
-    x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
-    check_finite_noise(x_T, cfg.noise);
+  RunExtras extras;
+  extras.constraints = session.read_constraints(cfg.length);
+  GenerateResult r;
+  if (cfg.length > cfg.long_take.window) {
+    r = generate_long_take(session, cfg.text, targets, extras.constraints, progress);
   } else {
-    auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
-    x_T = lf::randn({n, cfg.length, f}, gen);
+    torch::Tensor x_T;
+    if (!cfg.noise.empty()) {
+      x_T = io::read_npy(cfg.noise, {n, cfg.length, f}).to(torch::kFloat32);
+      check_finite_noise(x_T, cfg.noise);
+    } else {
+      auto gen = make_generator(static_cast<uint64_t>(cfg.seed));
+      x_T = lf::randn({n, cfg.length, f}, gen);
+    }
+    std::vector<std::string> texts(static_cast<size_t>(n), cfg.text);
+    r = session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress, extras);
   }
-  std::vector<std::string> texts(static_cast<size_t>(n), cfg.text);
-  const auto constraints = session.read_constraints(cfg.length);
-  GenerateResult r = session.run(texts, x_T, targets, static_cast<uint64_t>(cfg.seed), progress, constraints);
   r.notes.insert(r.notes.begin(), read_notes.begin(), read_notes.end());
   return r;
 }

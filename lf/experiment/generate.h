@@ -18,6 +18,7 @@
 
 #include "lf/core/config.h"
 #include "lf/diffusion/config.h"
+#include "lf/diffusion/sampler.h"
 #include "lf/experiment/metrics.h"
 #include "lf/guidance/config.h"
 #include "lf/guidance/constraints.h"
@@ -37,12 +38,22 @@ struct AssetsConfig : Config {
   void visit_fields(FieldVisitor& v) override;
 };
 
+/// Takes longer than the model's window (issue 17 §3, lf/experiment/long_take.h).
+struct LongTakeConfig : Config {
+  int64_t window = 300;   ///< frames per window; a longer `length` is generated window by window
+  int64_t overlap = 30;   ///< frames each window shares with the previous one (inpainted from it)
+  bool inpaint = true;    ///< false: windows generated independently and joined where the last one ends
+  void visit_fields(FieldVisitor& v) override;
+  void validate() const override;
+};
+
 struct GenerateConfig : Config {
   model::ModelConfig model;
   diffusion::DiffusionConfig diffusion;
   AssetsConfig assets;
   model::InferenceConfig inference;   ///< precision / TF32 / attention kernel / CUDA graphs
   guidance::GuidanceConfig guidance;  ///< used only when `trajectory` is set
+  LongTakeConfig long_take;           ///< used when length > long_take.window
   /// Leader root-path files (docs/trajectories.md): one for guidance.pace.leader 1 or 2, two
   /// (person 1's, person 2's) for "both"; empty = text-only generation (no guidance).
   std::vector<std::string> trajectory;
@@ -84,6 +95,12 @@ struct GenerateResult {
 /// Progress callback: (step done, total steps).
 using ProgressFn = std::function<void(int64_t, int64_t)>;
 
+/// What a run adds beyond the texts, the noise and the leader targets.
+struct RunExtras {
+  guidance::Constraints constraints;              ///< contact plan rows and keep-out zones (empty: none)
+  std::vector<diffusion::StepHook*> hooks;        ///< after the guidance chain, in order (a long take's inpainting)
+};
+
 class InterGenPipeline;
 
 /// The network, tokenizer and statistics of a GenerateConfig, loaded once and reused for many
@@ -106,8 +123,9 @@ class GenerationSession {
   /// a speed a person can move at).
   GenerateResult run(const std::vector<std::string>& texts, const torch::Tensor& x_T,
                      const std::vector<LeaderTarget>& targets, uint64_t seed, const ProgressFn& progress = nullptr,
-                     const guidance::Constraints& constraints = {});
+                     const RunExtras& extras = {});
   const GenerateConfig& config() const { return cfg_; }
+  const motion::Normalizer& normalizer() const { return *norm_; }
 
  private:
   GenerateConfig cfg_;
