@@ -25,7 +25,7 @@ int cmd_export(int argc, char** argv) {
   if (a.help) {
     std::printf("%s", help_text("export", "<generation folder | joints.npy [person2.npy]> --format bvh|json|npy [--out DIR]",
                                 "Writes the joints of a generation (or a clip) for other tools: bvh -> person<k>.bvh "
-                                "per person and pair.bvh with both characters (SMPL-22 hierarchy, metres, Y up, ZXY "
+                                "per person and pair.bvh with both characters (group.bvh with all of a leader and its followers; SMPL-22 hierarchy, metres, Y up, ZXY "
                                 "channels); json -> joints.json {fps, joints[person][frame][22][3], bones}; npy -> "
                                 "motion.npy in InterGen's (T, 2, 262) layout (the folder's own motion.npy when present). "
                                 "See docs/outputs.md.",
@@ -60,8 +60,8 @@ int cmd_export(int argc, char** argv) {
         data::write_bvh(path, src.joints[p], opt);
         written.push_back(path);
       }
-      if (P == 2) {
-        const std::string path = (out / "pair.bvh").string();
+      if (P >= 2) {  // every character in one file: pair.bvh, or group.bvh for a leader and its followers
+        const std::string path = (out / (P == 2 ? "pair.bvh" : "group.bvh")).string();
         data::write_bvh(path, src.joints, opt);
         written.push_back(path);
       }

@@ -57,9 +57,14 @@ int cmd_generate(int argc, char** argv) {
   experiment::write_generation(out, cfg, result);
   for (const auto& n : result.notes) std::fprintf(stderr, "lf generate: note: %s\n", n.c_str());
   if (!a.quiet) {
-    std::fprintf(stderr, "lf generate: %lld frames x %lld sample(s) in %.1f s -> %s\n",
-                 static_cast<long long>(result.motion.size(1)), static_cast<long long>(result.motion.size(0)),
-                 result.seconds_sample, out.c_str());
+    if (result.group_joints.defined())
+      std::fprintf(stderr, "lf generate: %lld frames x %lld people (a leader, %lld followers) in %.1f s -> %s\n",
+                   static_cast<long long>(result.motion.size(1)), static_cast<long long>(result.group_joints.size(0)),
+                   static_cast<long long>(result.group_joints.size(0) - 1), result.seconds_sample, out.c_str());
+    else
+      std::fprintf(stderr, "lf generate: %lld frames x %lld sample(s) in %.1f s -> %s\n",
+                   static_cast<long long>(result.motion.size(1)), static_cast<long long>(result.motion.size(0)),
+                   result.seconds_sample, out.c_str());
     std::fprintf(stderr, "lf generate: %s\n", experiment::metrics_summary(result.metrics).c_str());
   }
   return kExitOk;

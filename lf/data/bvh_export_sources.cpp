@@ -14,6 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using motion::kNumJoints;
+constexpr int64_t kMaxPeople = 17;  ///< a leader and up to 16 followers (lf generate followers)
 
 torch::Tensor as_persons(const torch::Tensor& joints, const char* what) {  // -> (P, T, 22, 3)
   LF_CHECK(joints.defined() && (joints.dim() == 3 || joints.dim() == 4) && joints.size(-2) == kNumJoints &&
@@ -28,9 +29,9 @@ torch::Tensor read_joints_npy(const std::string& path) {
   LF_CHECK(fs::is_regular_file(path), "{}: no such file (expected a generation folder or a joints .npy)", path);
   LF_CHECK(fs::path(path).extension() == ".npy", "{}: expected a .npy joints file or a generation folder", path);
   auto j = io::read_npy(path);
-  LF_CHECK((j.dim() == 3 || (j.dim() == 4 && (j.size(0) == 1 || j.size(0) == 2))) && j.size(-2) == kNumJoints &&
+  LF_CHECK((j.dim() == 3 || (j.dim() == 4 && j.size(0) >= 1 && j.size(0) <= kMaxPeople)) && j.size(-2) == kNumJoints &&
                j.size(-1) == 3 && j.size(-3) >= 1,
-           "{}: joints array has shape {}, expected (T, 22, 3) or (2, T, 22, 3) SMPL-22 positions", path,
+           "{}: joints array has shape {}, expected (T, 22, 3) or (P, T, 22, 3) SMPL-22 positions, 1 <= P <= 17", path,
            lf::detail::shape_str(j.sizes().vec()));
   LF_CHECK(j.is_floating_point(), "{}: joints array has dtype {}, expected float32 or float64", path,
            std::string(j.dtype().name()));
@@ -107,7 +108,7 @@ JointsSource read_joints_source(const std::vector<std::string>& inputs) {
     s.name = first.filename().empty() ? first.parent_path().filename().string() : first.filename().string();
     if (fs::exists(first / "motion.npy")) {
       auto m = io::read_npy((first / "motion.npy").string());
-      if (m.dim() == 3 && m.size(1) == 2 && m.size(2) == motion::kFeatDim) s.motion = m.to(torch::kFloat32);
+      if (m.dim() == 3 && m.size(1) >= 1 && m.size(2) == motion::kFeatDim) s.motion = m.to(torch::kFloat32);
     }
     // report.json: here, or in the parent of a sample_<k> folder.
     fs::path rp = first / "report.json";

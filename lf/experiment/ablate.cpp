@@ -267,6 +267,7 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
   };
   for (const io::Json* m : per) {
     take(*m, "");
+    if (m->contains("group")) take(m->at("group"), "group_");
     if (m->contains("constraints"))
       for (const char* part : {"plan", "zones"})
         if (m->at("constraints").contains(part)) take(m->at("constraints").at(part), std::string(part) + "_");

@@ -81,7 +81,8 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
 /// The replication values of a generation's metrics (report.json "metrics" + timings) by name:
 /// per sample (per_sample when num_samples > 1); foot_skating_ratio / bone_length_std_m are the
 /// mean of the two persons; "sample_s" is the sampling wall time per sample; the constraint term's
-/// measures (metrics.constraints.plan / .zones) come as plan_<name> / zones_<name>, e.g. plan_error_m.
+/// measures (metrics.constraints.plan / .zones) come as plan_<name> / zones_<name>, e.g. plan_error_m, and a
+/// leader-and-followers group's (metrics.group) as group_<name>, e.g. group_penetration_frames.
 std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics, double sample_s, int64_t samples);
 
 }  // namespace lf::experiment

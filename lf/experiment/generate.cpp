@@ -1,4 +1,5 @@
 #include "lf/experiment/generate.h"
+#include "lf/experiment/followers.h"
 #include "lf/experiment/long_take.h"
 
 #include <unistd.h>
@@ -51,6 +52,8 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.field("text", text, {"the prompt"});
   v.field("length", length, {"frames to generate (30 fps)", Range{1, 5000}});
   v.field("num_samples", num_samples, {"samples per prompt", Range{1, 1024}});
+  v.field("followers", followers, {"followers of the one leader (> 1: K pairs in one batch sharing the leader; "
+                                   "num_samples 1)", Range{1, 16}});
   v.field("seed", seed, {"seed of the initial noise", Range{0, 9.0e15}});
   v.field("noise", noise, {"optional NPY with the initial noise x_T (N, T, 524); overrides seed"});
   v.field("device", device, {"cpu, cuda or cuda:N"});
@@ -75,6 +78,9 @@ void GenerateConfig::validate() const {
            "length: got {}, expected at most model.max_len = {} (or long_take.window <= it)", length, model.max_len);
   LF_CHECK(length <= long_take.window || long_take.window <= model.max_len,
            "long_take.window: got {}, expected at most model.max_len = {}", long_take.window, model.max_len);
+  LF_CHECK(followers == 1 || (num_samples == 1 && length <= long_take.window && noise.empty() &&
+                               guidance.pace.leader != "both"),
+           "followers: got {}, which needs num_samples 1, no long take, no noise file and one leader", followers);
   LF_CHECK(length <= long_take.window || noise.empty(), "noise: a long take (length {} > long_take.window {}) draws "
            "its noise per window from the seed; remove noise", length, long_take.window);
   LF_CHECK(model.input_dim == motion::kFeatDim, "model.input_dim: got {}, expected {} (InterGen's feature layout)",
@@ -281,6 +287,8 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   GenerateResult r;
   if (cfg.length > cfg.long_take.window) {
     r = generate_long_take(session, cfg.text, targets, extras.constraints, progress);
+  } else if (cfg.followers > 1) {
+    r = generate_followers(session, targets, extras, progress);
   } else {
     torch::Tensor x_T;
     if (!cfg.noise.empty()) {
@@ -314,8 +322,11 @@ void write_generation(const std::string& out_dir, GenerateConfig& cfg, const Gen
   fs::remove_all(stage, ec);
   try {
     fs::create_directories(stage);
-    const int64_t n = r.motion.size(0);
-    if (n == 1) {
+    const int64_t n = r.group_joints.defined() ? 1 : r.motion.size(0);
+    if (r.group_joints.defined()) {  // one leader and its followers, the leader first
+      io::write_npy((stage / "motion.npy").string(), r.group_motion);  // (T, K+1, 262)
+      io::write_npy((stage / "joints.npy").string(), r.group_joints);  // (K+1, T, 22, 3)
+    } else if (n == 1) {
       write_one(stage, r, 0);
     } else {
       for (int64_t k = 0; k < n; ++k) {

@@ -65,6 +65,7 @@ struct GenerateConfig : Config {
   std::string text = "Two people are dancing together.";
   int64_t length = 210;       ///< frames at 30 fps
   int64_t num_samples = 1;
+  int64_t followers = 1;      ///< > 1: one leader and this many followers (lf/experiment/followers.h)
   int64_t seed = 0;
   std::string noise;          ///< optional NPY with x_T (N, T, 524) normalised; overrides seed noise
   std::string device = "cpu";
@@ -82,6 +83,8 @@ struct GenerateResult {
   torch::Tensor motion_normalised;  ///< (N, T, 524)
   torch::Tensor motion;             ///< (N, T, 2, 262) denormalised
   torch::Tensor joints;             ///< (N, 2, T, 22, 3)
+  torch::Tensor group_joints;       ///< followers > 1: (K+1, T, 22, 3), the leader first (else undefined)
+  torch::Tensor group_motion;       ///< followers > 1: (T, K+1, 262)
   std::vector<StepRecord> steps;
   std::vector<LeaderTarget> targets;                  ///< resampled leader targets (empty: text only)
   std::vector<guidance::StepStats> guidance_steps;    ///< the guidance terms' per-step records

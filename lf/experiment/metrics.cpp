@@ -135,6 +135,17 @@ std::string metrics_summary(const io::Json& m) {
                        100 * m.at("bone_length_std_m")[static_cast<size_t>(p)].as_number());
   }
   out += fmt::format(" | penetration {:.0f}/{:.0f} frames", num(m, "penetration_frames"), num(m, "frames"));
+  if (m.contains("group"))  // a leader and its followers: any of their pairs
+    out += fmt::format(" (per pair; any of the {} people: {:.0f}/{:.0f})", m.at("group").at("people").as_number(),
+                       m.at("group").at("penetration_frames").as_number(), num(m, "frames"));
+  if (m.contains("constraints") && m.at("constraints").contains("plan"))
+    out += fmt::format(" | plan error {:.3f} m, within 20 cm {:.0f} %",
+                       m.at("constraints").at("plan").at("error_m").as_number(),
+                       100 * m.at("constraints").at("plan").at("satisfied_20cm").as_number());
+  if (m.contains("constraints") && m.at("constraints").contains("zones")) {
+    const auto& f = m.at("constraints").at("zones").at("frames_inside");
+    out += fmt::format(" | in a zone {:.0f} + {:.0f} frames", f[0].as_number(), f[1].as_number());
+  }
   return out;
 }
 

@@ -16,6 +16,8 @@ Rgb series_color(size_t i);
 /// Skeleton colour of person p (0 = person 1: blue, 1 = person 2: orange, then the tab10 cycle).
 Rgb person_color(size_t p);
 /// Frames flagged as interpenetrating: border, label (pure red; drawn nowhere else).
+/// People a render draws at most (one tab10 colour each).
+constexpr int64_t kMaxPersons = 10;
 constexpr Rgb kCollisionColor{255, 0, 0};
 /// Target trajectory in the top-down inset (green).
 constexpr Rgb kTargetColor{44, 160, 44};

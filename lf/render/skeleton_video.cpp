@@ -51,9 +51,9 @@ void RenderOptions::validate() const {
 void check_render_input(const RenderInput& in) {
   LF_CHECK(in.joints.defined(), "render: no joints given");
   const auto& j = in.joints;
-  const bool shape_ok = (j.dim() == 3 || (j.dim() == 4 && (j.size(0) == 1 || j.size(0) == 2))) &&
+  const bool shape_ok = (j.dim() == 3 || (j.dim() == 4 && j.size(0) >= 1 && j.size(0) <= kMaxPersons)) &&
                         j.size(-2) == motion::kNumJoints && j.size(-1) == 3 && j.size(-3) >= 1;
-  LF_CHECK(shape_ok, "render: joints have shape {}, expected (P, T, 22, 3) with P = 1 or 2, or (T, 22, 3)",
+  LF_CHECK(shape_ok, "render: joints have shape {}, expected (P, T, 22, 3) with 1 <= P <= 10, or (T, 22, 3)",
            lf::detail::shape_str(j.sizes().vec()));
   LF_CHECK(j.is_floating_point(), "render: joints must be floating point, got {}", std::string(j.dtype().name()));
   LF_CHECK(torch::isfinite(j).all().item<bool>(), "render: joints contain NaN or infinite values");

@@ -377,6 +377,39 @@ TEST(Cli, APlanAndAZoneAreMetOnTheTinyModelAndNotWithoutTheTerm) {
   EXPECT_NE(zone.out.find("zones[0]: \"circle 0 0\": expected \"circle X Z R\""), std::string::npos) << zone.out;
 }
 
+TEST(Cli, FollowersShareOneLeaderAndTheGroupIsWrittenExportedAndRendered) {
+  lf::test::TempDir tmp;
+  const std::string circle = " --set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv");
+  RunResult g = run(tiny_generate("--set followers=3" + circle, tmp.file("g")));
+  ASSERT_EQ(g.code, 0) << g.out;
+  EXPECT_NE(g.out.find("followers: 3 pairs"), std::string::npos) << g.out;
+  auto joints = lf::io::read_npy(tmp.file("g/joints.npy"));
+  EXPECT_EQ(joints.sizes(), (std::vector<int64_t>{4, 30, 22, 3}));  // the leader, then 3 followers
+  EXPECT_EQ(lf::io::read_npy(tmp.file("g/motion.npy")).sizes(), (std::vector<int64_t>{30, 4, 262}));
+  const auto grp = lf::io::read_json(tmp.file("g/report.json")).at("metrics").at("group");
+  EXPECT_EQ(grp.at("people").as_int(), 4);
+  EXPECT_EQ(grp.at("pairs").as_array().size(), 6u);  // penetration over every pair of the four
+  EXPECT_LT(grp.at("leader_spread_m").as_number(), 1e-5);
+  // Without the group (three independent samples) the three leaders are three different people.
+  ASSERT_EQ(run(tiny_generate("--set num_samples=3" + circle, tmp.file("s"))).code, 0);
+  auto l0 = lf::io::read_npy(tmp.file("s/sample_0/joints.npy"))[0];
+  auto l1 = lf::io::read_npy(tmp.file("s/sample_1/joints.npy"))[0];
+  EXPECT_GT((l0 - l1).abs().max().item<double>(), 0.01);
+  RunResult ex = run("export " + tmp.file("g") + " --format bvh --out " + tmp.file("ex"));
+  ASSERT_EQ(ex.code, 0) << ex.out;
+  EXPECT_EQ(lf::io::read_bvh(tmp.file("ex/person4.bvh")).frames, 30);
+  EXPECT_TRUE(fs::exists(tmp.file("ex/group.bvh")));
+  // followers need one sample and one leader: one clear line otherwise.
+  RunResult bad = run(tiny_generate("--set followers=3 --set num_samples=2", tmp.file("bad")));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("followers: got 3, which needs num_samples 1"), std::string::npos) << bad.out;
+#ifdef LF_HAVE_OPENCV
+  RunResult r = run("render " + tmp.file("g") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(fs::file_size(tmp.file("g/contact_sheet.png")), 1000u);
+#endif
+}
+
 TEST(Cli, OddPromptsAreNotedOrRefusedAndTheReportStaysValidJson) {
   lf::test::TempDir tmp;
   auto gen = [&](const std::string& text_arg, const std::string& out) {

@@ -1,0 +1,13 @@
+# One leader and K followers (docs/guidance.md "A leader and several followers"): the leader on the
+# walking S-curve, K = 1..4, 5 seeds, built-in model:
+#   lf ablate --config configs/ablate/followers.yaml --out out/ablate/followers
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - trajectory=[configs/trajectories/walk/s_curve.csv]
+grid:
+  - "followers = 1 | 2 | 3 | 4"
+seeds: [0, 1, 2, 3, 4]
+metrics: [avg_err_m, leader_foot_skating_ratio, follower_foot_skating_ratio, follower_bone_length_std_m, penetration_frames, group_penetration_frames, group_max_penetration_m, group_leader_spread_m, sample_s]
+plot_axis: followers
