@@ -20,7 +20,9 @@ function(lf_add_test name)
   if(ARG_FIXTURES)
     set(_fixture_props FIXTURES_REQUIRED "${ARG_FIXTURES}")
   endif()
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  # DISCOVERY_TIMEOUT: listing the tests of a sanitized binary that loads libtorch takes more than
+  # the default 5 s on a busy 2-core machine (scripts/sanitize.sh stopped on it).
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                        PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300 ${_fixture_props})
 endfunction()
 
