@@ -265,9 +265,10 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
       }
     }
   };
+  // A leader-and-followers group is one result over the K pairs of per_sample: taken once.
+  if (metrics.is_object() && metrics.contains("group")) take(metrics.at("group"), "group_");
   for (const io::Json* m : per) {
     take(*m, "");
-    if (m->contains("group")) take(m->at("group"), "group_");
     if (m->contains("constraints"))
       for (const char* part : {"plan", "zones"})
         if (m->at("constraints").contains(part)) take(m->at("constraints").at(part), std::string(part) + "_");

@@ -92,6 +92,13 @@ TEST(Ablate, MetricValuesPerSampleAndPersonMeans) {
   EXPECT_EQ(c.at("plan_error_m"), (std::vector<double>{0.04}));
   EXPECT_EQ(c.at("zones_frames_inside"), (std::vector<double>{3.0}));
   EXPECT_EQ(c.count("plan_rows"), 0u);
+  // A leader and followers: per_sample holds the K pairs, the group is one value.
+  io::Json grp = io::Json::object();
+  grp.set("penetration_frames", 7);
+  two.set("group", grp);
+  auto g = metric_values(two, 4.0, 1);
+  EXPECT_EQ(g.at("group_penetration_frames"), (std::vector<double>{7}));
+  EXPECT_EQ(g.at("avg_err_m").size(), 2u);
 }
 
 TEST(Tables, IntervalFormat) {
