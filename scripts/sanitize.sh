@@ -11,7 +11,7 @@ B=build-asan
 mkdir -p "$B"
 SHARED="${LF_SHARED_DIR:-$(cd ../shared 2>/dev/null && pwd)}"
 echo "== lf sanitize: configuring $B (ASan + UBSan)"
-cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLF_SANITIZE=ON ${SHARED:+-DLF_SHARED_DIR="$SHARED"} \
+cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DLF_SANITIZE=ON -DLF_TEST_TIMEOUT=1800 ${SHARED:+-DLF_SHARED_DIR="$SHARED"} \
   > "$B/configure.log" 2>&1 || { tail -20 "$B/configure.log"; exit 1; }
 export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:halt_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"

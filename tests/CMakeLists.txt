@@ -7,6 +7,8 @@ lf_target_defaults(lf_testing)
 target_compile_definitions(lf_testing PUBLIC LF_SHARED_DIR="${LF_SHARED_DIR}"
                                              LF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+set(LF_TEST_TIMEOUT 300 CACHE STRING "seconds a test may run (scripts/sanitize.sh raises it: ASan is 10x slower)")
+
 # lf_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [FIXTURES ...])  (FIXTURES = ctest FIXTURES_REQUIRED)
 function(lf_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;FIXTURES" ${ARGN})
@@ -23,7 +25,7 @@ function(lf_add_test name)
   # DISCOVERY_TIMEOUT: listing the tests of a sanitized binary that loads libtorch takes more than
   # the default 5 s on a busy 2-core machine (scripts/sanitize.sh stopped on it).
   gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 120 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300 ${_fixture_props})
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${LF_TEST_TIMEOUT} ${_fixture_props})
 endfunction()
 
 foreach(mod core io motion text model diffusion data guidance eval render train experiment apps)
