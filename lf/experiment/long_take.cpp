@@ -117,7 +117,8 @@ void OverlapInpaint::before_model(diffusion::StepState& s) {
 
 void OverlapInpaint::after_model(diffusion::StepState& s) {
   const int64_t B = s.x0.size(0), T = s.x0.size(1), O = known_.size(1);
-  const auto norm = norm_.to(s.x0.device());
+  if (norm_.mean().device() != s.x0.device()) norm_ = norm_.to(s.x0.device());  // once per device
+  const auto& norm = norm_;
   auto pred = norm.denormalize(s.x0.view({B, T, kPersons, kFeatDim}));          // (B, T, 2, 262)
   auto known = norm.denormalize(known_.view({B, O, kPersons, kFeatDim}));      // (B, O, 2, 262)
   auto root = [](const torch::Tensor& f) { return motion::positions(f).select(-2, 0); };  // (B, *, 2, 3)

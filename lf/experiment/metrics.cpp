@@ -177,13 +177,17 @@ io::Json constraint_metrics(const torch::Tensor& joints, const guidance::Constra
     torch::Tensor range;
     auto v = guidance::contact_violation(j, constraints.contacts, &range);  // (N, R, T)
     auto cover = range.unsqueeze(0).expand_as(v);
+    // Mean violation and shares within 5 / 20 cm of violations (a row's, or all rows') over their frames.
+    auto summarize_into = [&](io::Json& to, const torch::Tensor& viol, bool with_far) {
+      const bool any = viol.numel() > 0;
+      to.set("error_m", any ? viol.mean().item<double>() : 0.0);
+      to.set("satisfied_5cm", any ? (viol <= kNear).to(torch::kFloat64).mean().item<double>() : 1.0);
+      if (with_far) to.set("satisfied_20cm", any ? (viol <= kFar).to(torch::kFloat64).mean().item<double>() : 1.0);
+    };
     auto inside = v.masked_select(cover);
     io::Json plan = io::Json::object(), rows = io::Json::array();
-    const bool any = inside.numel() > 0;
-    plan.set("error_m", any ? inside.mean().item<double>() : 0.0);
-    plan.set("satisfied_5cm", any ? (inside <= kNear).to(torch::kFloat64).mean().item<double>() : 1.0);
-    plan.set("satisfied_20cm", any ? (inside <= kFar).to(torch::kFloat64).mean().item<double>() : 1.0);
-    plan.set("max_error_m", any ? inside.max().item<double>() : 0.0);
+    summarize_into(plan, inside, true);
+    plan.set("max_error_m", inside.numel() ? inside.max().item<double>() : 0.0);
     for (size_t r = 0; r < constraints.contacts.size(); ++r) {
       const auto& c = constraints.contacts[r];
       auto vr = v.select(1, static_cast<int64_t>(r)).masked_select(range[static_cast<int64_t>(r)].unsqueeze(0).expand({v.size(0), -1}));
@@ -194,8 +198,7 @@ io::Json constraint_metrics(const torch::Tensor& joints, const guidance::Constra
       row.set("end", c.end);
       row.set("type", c.together ? 1 : 0);
       row.set("dist_m", c.dist_m);
-      row.set("error_m", vr.numel() ? vr.mean().item<double>() : 0.0);
-      row.set("satisfied_5cm", vr.numel() ? (vr <= kNear).to(torch::kFloat64).mean().item<double>() : 1.0);
+      summarize_into(row, vr, false);
       rows.push_back(row);
     }
     plan.set("rows", rows);

@@ -198,8 +198,8 @@ torch::Tensor ConstraintTerm::edit(const torch::Tensor& joints) const {
     auto v = horizontal(P.select(1, 1).select(2, 0) - P.select(1, 0).select(2, 0));  // (B, T, 3) p1 -> p2 pelvis
     auto gap = (cfg_.min_root_distance - v.norm(2, -1, true)).clamp_min(0) * free.view({1, -1, 1});
     auto apart = 0.5 * w * gap * unit(v);
-    body.select(1, 0).sub_((leader_ == 0 ? 0.0 : leader_ == 1 ? 2.0 : 1.0) * apart);
-    body.select(1, 1).add_((leader_ == 1 ? 0.0 : leader_ == 0 ? 2.0 : 1.0) * apart);
+    body.select(1, 0).sub_(2 * bs0 * apart);  // the shares of the body moves: a guided leader's goes to its partner
+    body.select(1, 1).add_(2 * bs1 * apart);
   }
   auto smooth = [&](const torch::Tensor& x) {  // over frames (dim 2)
     return cfg_.smooth_sigma > 0 ? lf::motion::gaussian_filter(x, cfg_.smooth_sigma, 2) : x;
@@ -238,7 +238,8 @@ void ConstraintTerm::after_model(lf::diffusion::StepState& s) {
   LF_CHECK(s.x0.dim() == 3 && s.x0.size(2) == kPersons * kFeatDim, "constraints: x0: got {}, expected (B, T, {})",
            lf::detail::shape_str(s.x0.sizes().vec()), kPersons * kFeatDim);
   const int64_t B = s.x0.size(0), T = s.x0.size(1);
-  const auto norm = norm_.to(s.x0.device());
+  if (norm_.mean().device() != s.x0.device()) norm_ = norm_.to(s.x0.device());  // once per device
+  const auto& norm = norm_;
   auto feat = norm.denormalize(s.x0.view({B, T, kPersons, kFeatDim}));  // (B, T, 2, 262)
   auto J = lf::motion::positions(feat).permute({0, 2, 1, 3, 4});         // (B, 2, T, 22, 3)
   auto J2 = edit(J);

@@ -51,7 +51,8 @@ void LeaderGroup::after_model(lf::diffusion::StepState& s) {
   auto x0 = s.x0.view({B, T, kPersons, kFeatDim}).clone();  // (K, T, 2, 262) normalised
   auto lead = x0.select(2, leader_);
   lead.copy_(lead.mean(0, true).expand_as(lead));
-  const auto norm = norm_.to(x0.device());
+  if (norm_.mean().device() != x0.device()) norm_ = norm_.to(x0.device());  // once per device
+  const auto& norm = norm_;
   auto follower = norm.denormalize(x0.select(2, 1 - leader_));                     // (K, T, 262)
   auto push = apart(lf::motion::positions(follower).select(-2, 0));               // (K, T, 3)
   auto delta = torch::zeros_like(follower);

@@ -3,13 +3,9 @@
 // (one clear line, exit code 2, no partial output).
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-
-#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <regex>
 
@@ -18,49 +14,15 @@
 #include "lf/io/bvh.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
+#include "tests/apps/cli_support.h"
 #include "tests/support/testing.h"
 
 namespace fs = std::filesystem;
 using lf::test::shared_path;
 using lf::test::source_path;
+using namespace lf::test::cli;
 
 namespace {
-
-struct RunResult {
-  int code;
-  std::string out;  // stdout + stderr
-};
-
-RunResult run_command(const std::string& command) {
-  std::string cmd = command + " 2>&1";
-  RunResult r{-1, ""};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-RunResult run(const std::string& args) { return run_command(std::string(LF_CLI_PATH) + " " + args); }
-
-std::string golden() { return shared_path("golden/intergen-tiny"); }
-
-/// Converts the golden checkpoint once per test binary.
-const std::string& converted_tiny() {
-  static std::string path = [] {
-    static lf::test::TempDir dir;
-    std::string out = dir.file("tiny.pt");
-    std::string py = LF_PYTHON;  // found by CMake (tests/model/find_python_torch.cmake)
-    std::string cmd = py + " " + source_path("scripts/convert_intergen.py") + " " + golden() + "/checkpoint.ckpt " + out +
-                      " > /dev/null";
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    return out;
-  }();
-  return path;
-}
 
 TEST(Cli, VerifyReferencePassesEveryGoldenCase) {
   RunResult r = run("verify-reference " + golden());
@@ -147,12 +109,6 @@ TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {
   std::string out3 = tmp.file("run3");
   ASSERT_EQ(run("generate --config " + out + "/config.yaml --seed 8 --quiet --out " + out3).code, 0);
   EXPECT_FALSE(torch::equal(motion, lf::io::read_npy(out3 + "/motion.npy")));
-}
-
-/// The tiny-model generate command line (length 60, DDIM-50) plus `extra`, writing to `out`.
-std::string tiny_generate(const std::string& extra, const std::string& out) {
-  return "generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
-         " --set length=60 --seed 3 --quiet " + extra + " --out " + out;
 }
 
 TEST(Cli, GenerateWithATrajectoryGuidesTheLeaderAndReportsMetrics) {
@@ -331,85 +287,6 @@ TEST(Cli, AblateStopsCleanlyOnSigtermAndTheRerunResumes) {
   EXPECT_TRUE(fs::exists(out + "/results.json"));
 }
 
-TEST(Cli, APathStretchedToTheLengthIsNotedOnScreenAndInTheReport) {
-  lf::test::TempDir tmp;
-  const std::string out = tmp.file("s");
-  RunResult r = run("generate --config " + source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
-                    " --set length=120 --set diffusion.strategy=ddim5 --trajectory " +
-                    source_path("configs/trajectories/walk/s_curve.csv") + " --out " + out);
-  ASSERT_EQ(r.code, 0) << r.out;
-  const std::string note = "s_curve.csv: 150 rows stretched to 120 frames, so the path's speeds are scaled by 1.25";
-  EXPECT_NE(r.out.find("note: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(note), std::string::npos) << r.out;
-  EXPECT_NE(lf::io::read_json(out + "/report.json").at("notes")[0].as_string().find(note), std::string::npos);
-}
-
-TEST(Cli, APlanAndAZoneAreMetOnTheTinyModelAndNotWithoutTheTerm) {
-  lf::test::TempDir tmp;
-  const std::string plan = tmp.file("plan.json");
-  std::ofstream(plan) << R"({"steps": [[20, 21, 5, 25, 1, 0.05], [15, 15, 30, 50, 0, 1.5]]})";
-  const std::string args = "--plan " + plan + " --zones 'circle 0 0 0.6'";
-  RunResult on = run(tiny_generate(args, tmp.file("on")));
-  ASSERT_EQ(on.code, 0) << on.out;
-  RunResult off = run(tiny_generate(args + " --set guidance.constraints.enabled=false", tmp.file("off")));
-  ASSERT_EQ(off.code, 0) << off.out;
-  const auto m_on = lf::io::read_json(tmp.file("on/report.json")).at("metrics");
-  const auto m_off = lf::io::read_json(tmp.file("off/report.json")).at("metrics");
-  const double err_on = m_on.at("constraints").at("plan").at("error_m").as_number();
-  const double err_off = m_off.at("constraints").at("plan").at("error_m").as_number();
-  EXPECT_LT(err_on, 0.5 * err_off) << err_on << " vs " << err_off;
-  auto inside = [](const lf::io::Json& m) {
-    const auto& f = m.at("constraints").at("zones").at("frames_inside");
-    return f[0].as_number() + f[1].as_number();
-  };
-  EXPECT_GE(inside(m_off), 8);  // person 1 starts at the zone's centre
-  EXPECT_LE(inside(m_on), 0.25 * inside(m_off));
-  EXPECT_EQ(m_on.at("constraints").at("plan").at("rows").as_array().size(), 2u);
-  EXPECT_EQ(m_on.at("guidance").at("constraints").at("runs").as_int(), 50);  // every step of DDIM-50
-  EXPECT_FALSE(m_off.at("guidance").contains("constraints"));
-  // A plan index beyond the file: one line naming the file, exit 2, nothing written.
-  RunResult bad = run(tiny_generate("--plan " + plan + " --plan-index 5", tmp.file("bad")));
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find(plan + ": plan index 5 is outside the file's 1 plan(s)"), std::string::npos) << bad.out;
-  EXPECT_FALSE(fs::exists(tmp.file("bad")));
-  RunResult zone = run(tiny_generate("--zones 'circle 0 0'", tmp.file("bad")));
-  EXPECT_EQ(zone.code, 2);
-  EXPECT_NE(zone.out.find("zones[0]: \"circle 0 0\": expected \"circle X Z R\""), std::string::npos) << zone.out;
-}
-
-TEST(Cli, FollowersShareOneLeaderAndTheGroupIsWrittenExportedAndRendered) {
-  lf::test::TempDir tmp;
-  const std::string circle = " --set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv");
-  RunResult g = run(tiny_generate("--set followers=3" + circle, tmp.file("g")));
-  ASSERT_EQ(g.code, 0) << g.out;
-  EXPECT_NE(g.out.find("followers: 3 pairs"), std::string::npos) << g.out;
-  auto joints = lf::io::read_npy(tmp.file("g/joints.npy"));
-  EXPECT_EQ(joints.sizes(), (std::vector<int64_t>{4, 30, 22, 3}));  // the leader, then 3 followers
-  EXPECT_EQ(lf::io::read_npy(tmp.file("g/motion.npy")).sizes(), (std::vector<int64_t>{30, 4, 262}));
-  const auto grp = lf::io::read_json(tmp.file("g/report.json")).at("metrics").at("group");
-  EXPECT_EQ(grp.at("people").as_int(), 4);
-  EXPECT_EQ(grp.at("pairs").as_array().size(), 6u);  // penetration over every pair of the four
-  EXPECT_LT(grp.at("leader_spread_m").as_number(), 1e-5);
-  // Without the group (three independent samples) the three leaders are three different people.
-  ASSERT_EQ(run(tiny_generate("--set num_samples=3" + circle, tmp.file("s"))).code, 0);
-  auto l0 = lf::io::read_npy(tmp.file("s/sample_0/joints.npy"))[0];
-  auto l1 = lf::io::read_npy(tmp.file("s/sample_1/joints.npy"))[0];
-  EXPECT_GT((l0 - l1).abs().max().item<double>(), 0.01);
-  RunResult ex = run("export " + tmp.file("g") + " --format bvh --out " + tmp.file("ex"));
-  ASSERT_EQ(ex.code, 0) << ex.out;
-  EXPECT_EQ(lf::io::read_bvh(tmp.file("ex/person4.bvh")).frames, 30);
-  EXPECT_TRUE(fs::exists(tmp.file("ex/group.bvh")));
-  // followers need one sample and one leader: one clear line otherwise.
-  RunResult bad = run(tiny_generate("--set followers=3 --set num_samples=2", tmp.file("bad")));
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.out.find("followers: got 3, which needs num_samples 1"), std::string::npos) << bad.out;
-#ifdef LF_HAVE_OPENCV
-  RunResult r = run("render " + tmp.file("g") + " --quiet");
-  ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_GT(fs::file_size(tmp.file("g/contact_sheet.png")), 1000u);
-#endif
-}
-
 TEST(Cli, OddPromptsAreNotedOrRefusedAndTheReportStaysValidJson) {
   lf::test::TempDir tmp;
   auto gen = [&](const std::string& text_arg, const std::string& out) {
@@ -461,75 +338,6 @@ TEST(Cli, RenderAndExportAGuidedGeneration) {
   EXPECT_GT(fs::file_size(gen + "/render.mp4"), 1000u);
   EXPECT_GT(fs::file_size(gen + "/contact_sheet.png"), 1000u);
 #endif
-}
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
-
-TEST(Cli, ASeedGivesBitIdenticalFilesAcrossProcessesAndTheResolvedConfigReplaysIt) {
-  lf::test::TempDir tmp;
-  const std::string guided = "--set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv");
-  ASSERT_EQ(run(tiny_generate(guided, tmp.file("a"))).code, 0);
-  ASSERT_EQ(run(tiny_generate(guided, tmp.file("b"))).code, 0);
-  // The resolved config.yaml of run a, given back alone, is the same run (seed, length, trajectory, weights).
-  RunResult c = run("generate --config " + tmp.file("a/config.yaml") + " --quiet --out " + tmp.file("c"));
-  ASSERT_EQ(c.code, 0) << c.out;
-  ASSERT_EQ(run(tiny_generate(guided + " --seed 4", tmp.file("d"))).code, 0);
-  for (const char* f : {"motion.npy", "joints.npy", "trajectory_1.csv"}) {
-    const std::string a = file_bytes(tmp.file(std::string("a/") + f));
-    ASSERT_GT(a.size(), 100u) << f;
-    EXPECT_EQ(a, file_bytes(tmp.file(std::string("b/") + f))) << f;
-    EXPECT_EQ(a, file_bytes(tmp.file(std::string("c/") + f))) << f;
-  }
-  EXPECT_NE(file_bytes(tmp.file("a/motion.npy")), file_bytes(tmp.file("d/motion.npy")));
-  const auto ra = lf::io::read_json(tmp.file("a/report.json")), rc = lf::io::read_json(tmp.file("c/report.json"));
-  EXPECT_EQ(ra.at("metrics").dump(-1), rc.at("metrics").dump(-1));
-  EXPECT_EQ(ra.at("config").dump(-1), rc.at("config").dump(-1));
-  // Provenance: seed, versions with the commit, device and the resolved config are recorded.
-  EXPECT_EQ(ra.at("seed").as_int(), 3);
-  EXPECT_EQ(lf::io::read_json(tmp.file("d/report.json")).at("seed").as_int(), 4);
-  EXPECT_EQ(ra.at("device").as_string(), "cpu");
-  EXPECT_FALSE(ra.at("versions").at("git_commit").as_string().empty());
-  EXPECT_FALSE(ra.at("versions").at("libtorch").as_string().empty());
-  EXPECT_EQ(ra.at("config").at("length").as_int(), 30);
-}
-
-TEST(Cli, WrittenFilesReadBackWithNumpyAndPythonsJson) {
-  // Whatever lf accepts, its files are valid in their own formats for the field's tools: NumPy
-  // reads the NPY and CSV files, Python's strict UTF-8 JSON reader the report, and the BVH's motion
-  // lines carry exactly the channels its hierarchy declares.
-  lf::test::TempDir tmp;
-  const std::string gen = tmp.file("gen"), ex = tmp.file("ex");
-  RunResult g = run(tiny_generate("--set length=30 --text 'caf\xc3\xa9 \xe2\x80\x94 \"hug\"' --trajectory " +
-                                  source_path("configs/trajectories/circle_r1.csv"), gen));
-  ASSERT_EQ(g.code, 0) << g.out;
-  ASSERT_EQ(run("export " + gen + " --format bvh --out " + ex).code, 0);
-  const std::string script = tmp.file("check.py");
-  std::ofstream(script) << R"(import json, sys, numpy as np
-gen, ex = sys.argv[1], sys.argv[2]
-m = np.load(gen + "/motion.npy"); j = np.load(gen + "/joints.npy")
-assert m.shape == (30, 2, 262) and m.dtype == np.float32, (m.shape, m.dtype)
-assert j.shape == (2, 30, 22, 3) and np.isfinite(j).all(), j.shape
-t = np.loadtxt(gen + "/trajectory_1.csv", delimiter=",", skiprows=1)
-assert t.shape == (30, 7) and (t[:, 0] == np.arange(30)).all(), t.shape
-r = json.load(open(gen + "/report.json", encoding="utf-8"))
-assert r["text"] == "caf\u00e9 \u2014 \"hug\"", r["text"]
-for p in (1, 2):
-    lines = open(ex + "/person%d.bvh" % p).read().split("\n")
-    channels = sum(int(l.split()[1]) for l in lines if l.strip().startswith("CHANNELS"))
-    k = next(i for i, l in enumerate(lines) if l.strip() == "MOTION")
-    frames = int(lines[k + 1].split(":")[1])
-    rows = [l for l in lines[k + 3:] if l.strip()]
-    assert frames == 30 and len(rows) == 30, (frames, len(rows))
-    assert all(len(l.split()) == channels for l in rows), channels
-    [float(v) for l in rows for v in l.split()]
-print("ok")
-)";
-  RunResult py = run_command(std::string(LF_PYTHON) + " " + script + " " + gen + " " + ex);
-  EXPECT_EQ(py.code, 0) << py.out;
-  EXPECT_NE(py.out.find("ok"), std::string::npos) << py.out;
 }
 
 TEST(Cli, BadInputsGiveOneClearLineExitTwoAndNoOutput) {

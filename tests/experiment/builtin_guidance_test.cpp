@@ -10,19 +10,13 @@
 #include <string>
 
 #include "lf/experiment/generate.h"
-#include "lf/io/yaml_config.h"
+#include "tests/experiment/builtin_config.h"
 #include "tests/support/testing.h"
 
 namespace lf::experiment {
 namespace {
 
-GenerateConfig builtin(const std::vector<std::string>& sets) {
-  GenerateConfig cfg;
-  io::load_config(test::source_path("configs/generate/builtin.yaml"), cfg);
-  cfg.assets.checkpoint = test::source_path("models/lf-mocap.pt");
-  io::apply_overrides(cfg, sets);
-  return cfg;
-}
+GenerateConfig builtin(const std::vector<std::string>& sets) { return test::builtin_config(sets); }
 
 double num(const io::Json& m, const char* key) { return m.at(key).as_number(); }
 

@@ -9,8 +9,8 @@
 
 #include "lf/core/random.h"
 #include "lf/experiment/long_take.h"
-#include "lf/io/yaml_config.h"
 #include "lf/motion/features.h"
+#include "tests/experiment/builtin_config.h"
 #include "tests/support/testing.h"
 
 namespace lf::experiment {
@@ -71,13 +71,7 @@ TEST(LongTake, FrameJumpsFindTheJump) {
   EXPECT_NEAR(jumps.second[0][9].item<double>(), 15.0, 1e-5);
 }
 
-GenerateConfig builtin(const std::vector<std::string>& sets) {
-  GenerateConfig cfg;
-  io::load_config(test::source_path("configs/generate/builtin.yaml"), cfg);
-  cfg.assets.checkpoint = test::source_path("models/lf-mocap.pt");
-  io::apply_overrides(cfg, sets);
-  return cfg;
-}
+GenerateConfig builtin(const std::vector<std::string>& sets) { return test::builtin_config(sets); }
 
 TEST(LongTake, OnTheBuiltInModelInpaintedSeamsStayWithinItsOwnRange) {
   const std::vector<std::string> base = {"length=330", "diffusion.strategy=ddim10", "text=two people walk forward side by side"};
