@@ -21,9 +21,14 @@ torch::Tensor per_sample(const torch::Tensor& l, const torch::Tensor& m) {
   return (l * m).sum(1) / (m.sum(1) + kMaskEps);
 }
 
+/// A batch-level denominator: the whole batch's total when given (>= 0), else this batch's sum.
+torch::Tensor denominator(const torch::Tensor& local_sum, double whole) {
+  return whole >= 0 ? torch::full({}, whole, local_sum.options()) : local_sum;
+}
+
 /// Over the batch: sum_b(l_b tm_b) / (sum_b tm_b + eps). lb, tm (B,) -> 0-dim.
-torch::Tensor over_batch(const torch::Tensor& lb, const torch::Tensor& tm) {
-  return (lb * tm).sum(0) / (tm.sum(0) + kMaskEps);
+torch::Tensor over_batch(const torch::Tensor& lb, const torch::Tensor& tm, const BatchTotals& g) {
+  return (lb * tm).sum(0) / (denominator(tm.sum(0), g.timesteps) + kMaskEps);
 }
 
 void check_pair_joints(const torch::Tensor& j, const char* what) {
@@ -74,39 +79,43 @@ std::vector<std::pair<std::string, torch::Tensor>> LossTerms::named() const {
           {"FC_B", fc_b},     {"B", b},         {"total", total}, {"inter_total", inter_total}};
 }
 
-torch::Tensor simple_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask) {
+torch::Tensor simple_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                          const BatchTotals& totals) {
   LF_CHECK_SHAPE(pred, {-1, -1, 2, motion::kFeatDim}, "simple loss prediction (B, T, 2, 262)");
   LF_CHECK(target.sizes() == pred.sizes(), "simple loss: target must have the prediction's shape");
   LF_CHECK_SHAPE(mask, {pred.size(0), pred.size(1)}, "loss frame mask (B, T)");
   auto l = (pred - target).pow(2).mean(-1, true);                              // (B, T, 2, 1)
   auto m = mask.to(pred.options()).unsqueeze(-1).unsqueeze(-1).expand_as(l);  // (B, T, 2, 1)
-  return (l * m).sum() / (m.sum() + kMaskEps);
+  return (l * m).sum() / (denominator(m.sum(), totals.frames < 0 ? -1.0 : totals.frames * 2) + kMaskEps);  // 2 persons
 }
 
 torch::Tensor distance_map_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                const torch::Tensor& mask, const torch::Tensor& tmask) {
+                                const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals) {
   check_pair_joints(pred_joints, "DM prediction joints (B, T, 2, 22, 3)");
   check_pair_joints(tgt_joints, "DM target joints (B, T, 2, 22, 3)");
   check_masks(pred_joints, mask, tmask);
   auto dp = pair_distances(pred_joints), dt = pair_distances(tgt_joints);  // (B, T, 484)
   auto m = (dp < kDistanceMapThresh).to(dp.scalar_type());                 // from the PREDICTION
   auto l = ((dp - dt).pow(2) * m).sum(-1) / (m.sum(-1) + kMaskEps);         // (B, T)
-  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()));
+  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()), totals);
 }
 
 torch::Tensor joint_affinity_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                  const torch::Tensor& mask, const torch::Tensor& tmask) {
+                                  const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals) {
   check_pair_joints(pred_joints, "JA prediction joints (B, T, 2, 22, 3)");
   check_pair_joints(tgt_joints, "JA target joints (B, T, 2, 22, 3)");
   check_masks(pred_joints, mask, tmask);
   auto dp = pair_distances(pred_joints), dt = pair_distances(tgt_joints);  // (B, T, 484)
   auto m = (dt < kJointAffinityThresh).to(dp.scalar_type());               // from the TARGET
   auto l = (dp.pow(2) * m).sum(-1) / (m.sum(-1) + kMaskEps);                // (B, T)
-  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()));
+  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()), totals);
 }
 
 torch::Tensor relative_orientation_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                        const torch::Tensor& mask, const torch::Tensor& tmask) {
+                                        const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals) {
   check_pair_joints(pred_joints, "RO prediction joints (B, T, 2, 22, 3)");
   check_pair_joints(tgt_joints, "RO target joints (B, T, 2, 22, 3)");
   check_masks(pred_joints, mask, tmask);
@@ -116,15 +125,24 @@ torch::Tensor relative_orientation_loss(const torch::Tensor& pred_joints, const 
   auto valid = mask.unsqueeze(-1) > 0;                                          // (B, T, 1)
   auto rel_t = relative_rotation_wy(tgt_joints);                                // (B, T, 2)
   rel_t = torch::where(valid, rel_t, torch::zeros_like(rel_t));
+  // Two people facing exactly opposite ways (a solo clip and its mirrored partner) have no
+  // quaternion between their facings by qbetween's formula (0/0): the rotation is half a turn
+  // about the vertical, (w, y) = (0, 1). Upstream would turn the whole batch's loss into NaN.
+  auto half_turn = torch::zeros_like(rel_t);
+  half_turn.select(-1, 1).fill_(1);
+  rel_t = torch::where(torch::isfinite(rel_t), rel_t, half_turn);
   auto l = (relative_rotation_wy(pred_joints) - rel_t).pow(2).mean(-1);         // (B, T)
   auto m = mask.to(l.options());
-  auto whole_batch = (l * m).sum() / (m.sum() + kMaskEps);  // upstream quirk: sums over b too
+  auto whole_batch = (l * m).sum() / (denominator(m.sum(), totals.frames) + kMaskEps);  // upstream quirk: sums over b too
   auto tm = tmask.to(l.options());
-  return (whole_batch * tm).sum(0) / (tm.sum(0) + kMaskEps);
+  if (totals.timesteps < 0) return (whole_batch * tm).sum(0) / (tm.sum(0) + kMaskEps);
+  // (whole_batch * tm).sum(0) = whole_batch * sum(tm): a shard's share takes the whole batch's sum.
+  return whole_batch * totals.timesteps / (totals.timesteps + kMaskEps);
 }
 
 torch::Tensor velocity_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                            const torch::Tensor& mask, const torch::Tensor& tmask) {
+                            const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals) {
   check_person_joints(pred_joints, "VEL prediction joints (B, T, 22, 3)");
   check_person_joints(tgt_joints, "VEL target joints (B, T, 22, 3)");
   check_masks(pred_joints, mask, tmask);
@@ -132,11 +150,12 @@ torch::Tensor velocity_loss(const torch::Tensor& pred_joints, const torch::Tenso
   auto vp = (pred_joints.slice(1, 1) - pred_joints.slice(1, 0, -1)).reshape({B, T1, -1});  // (B, T-1, 66)
   auto vt = (tgt_joints.slice(1, 1) - tgt_joints.slice(1, 0, -1)).reshape({B, T1, -1});
   auto l = (vp - vt).pow(2).mean(-1);                                                       // (B, T-1)
-  return over_batch(per_sample(l, mask.slice(1, 0, -1).to(l.options())), tmask.to(l.options()));
+  return over_batch(per_sample(l, mask.slice(1, 0, -1).to(l.options())), tmask.to(l.options()), totals);
 }
 
 torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                               const torch::Tensor& mask, const torch::Tensor& tmask) {
+                               const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals) {
   check_person_joints(pred_joints, "BL prediction joints (B, T, 22, 3)");
   check_person_joints(tgt_joints, "BL target joints (B, T, 22, 3)");
   check_masks(pred_joints, mask, tmask);
@@ -146,11 +165,11 @@ torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Te
     bt.push_back((tgt_joints.select(-2, i) - tgt_joints.select(-2, j)).norm(2, -1));
   }
   auto l = (torch::stack(bp, -1) - torch::stack(bt, -1)).pow(2).mean(-1);  // (B, T)
-  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()));
+  return over_batch(per_sample(l, mask.to(l.options())), tmask.to(l.options()), totals);
 }
 
 torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::Tensor& mask,
-                                const torch::Tensor& tmask) {
+                                const torch::Tensor& tmask, const BatchTotals& totals) {
   check_person_joints(pred_joints, "FC prediction joints (B, T, 22, 3)");
   check_masks(pred_joints, mask, tmask);
   auto opts = pred_joints.options();
@@ -166,11 +185,12 @@ torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::T
   auto contact = ((v2 < v_thresh) & (height < h_thresh)).to(opts.dtype());  // (B, T-1, 4), no gradient
   auto lv = vel.pow(2).mean(-1);                                            // (B, T-1, 4)
   auto l = (lv * contact).sum(-1) / (contact.sum(-1) + kMaskEps);           // (B, T-1)
-  return over_batch(per_sample(l, mask.slice(1, 0, -1).to(opts)), tmask.to(opts));
+  return over_batch(per_sample(l, mask.slice(1, 0, -1).to(opts)), tmask.to(opts), totals);
 }
 
 LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
-                         const torch::Tensor& timestep_mask, const motion::Normalizer& norm, const LossWeights& w) {
+                         const torch::Tensor& timestep_mask, const motion::Normalizer& norm, const LossWeights& w,
+                         const BatchTotals& totals) {
   LF_CHECK(pred.dim() == 3 || pred.dim() == 4, "compute_losses: prediction must be (B, T, 524) or (B, T, 2, 262)");
   const int64_t B = pred.size(0), T = pred.size(1);
   auto p = pred.reshape({B, T, 2, motion::kFeatDim});    // (B, T, 2, 262)
@@ -187,16 +207,16 @@ LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target,
   auto pj = joints(p), tj = joints(g);
 
   LossTerms r;
-  r.simple = simple_loss(p, g, m) * w.simple;
-  r.dm = distance_map_loss(pj, tj, m, tm) * w.dm;
-  r.ja = joint_affinity_loss(pj, tj, m, tm) * w.ja;
-  r.ro = relative_orientation_loss(pj, tj, m, tm) * w.ro;
+  r.simple = simple_loss(p, g, m, totals) * w.simple;
+  r.dm = distance_map_loss(pj, tj, m, tm, totals) * w.dm;
+  r.ja = joint_affinity_loss(pj, tj, m, tm, totals) * w.ja;
+  r.ro = relative_orientation_loss(pj, tj, m, tm, totals) * w.ro;
   r.inter_total = r.simple + r.dm + r.ja + r.ro;
   auto person = [&](int64_t i, torch::Tensor& vel, torch::Tensor& bl, torch::Tensor& fc, torch::Tensor& sum) {
     auto pp = pj.select(2, i), tp = tj.select(2, i);  // (B, T, 22, 3)
-    vel = velocity_loss(pp, tp, m, tm) * w.vel;
-    bl = bone_length_loss(pp, tp, m, tm) * w.bl;
-    fc = foot_contact_loss(pp, m, tm) * w.fc;
+    vel = velocity_loss(pp, tp, m, tm, totals) * w.vel;
+    bl = bone_length_loss(pp, tp, m, tm, totals) * w.bl;
+    fc = foot_contact_loss(pp, m, tm, totals) * w.fc;
     sum = vel + bl + fc;
   };
   person(0, r.vel_a, r.bl_a, r.fc_a, r.a);
@@ -236,7 +256,9 @@ TrainingLossResult training_losses(const ModelFn& model, const diffusion::Schedu
   r.pred = model(r.x_t, t_model.to(r.target.device()), mask.to(r.target.options()));
   LF_CHECK_SHAPE(r.pred, {B, T, motion::kPairDim}, "model prediction x0 (B, T, 524)");
   auto tm = timestep_mask(t_model, opt.t_bar, r.pred.scalar_type());
-  r.terms = compute_losses(r.pred, r.target, mask, tm, norm, opt.weights);
+  BatchTotals totals;
+  if (opt.totals) totals = opt.totals(mask.sum().item<double>(), tm.sum().item<double>());
+  r.terms = compute_losses(r.pred, r.target, mask, tm, norm, opt.weights, totals);
   return r;
 }
 
@@ -248,10 +270,15 @@ torch::Tensor sample_timesteps(int64_t batch, int64_t num_steps, torch::Generato
 
 CondDropout mask_cond(const torch::Tensor& cond, double drop_prob, torch::Generator& gen) {
   LF_CHECK(cond.dim() == 2, "mask_cond: cond must be (B, W)");
+  return mask_cond(cond, drop_prob, lf::rand({cond.size(0)}, gen, cond.device()));  // (B,)
+}
+
+CondDropout mask_cond(const torch::Tensor& cond, double drop_prob, const torch::Tensor& u) {
+  LF_CHECK(cond.dim() == 2, "mask_cond: cond must be (B, W)");
+  LF_CHECK_SHAPE(u, {cond.size(0)}, "mask_cond draws (B,)");
   LF_CHECK(drop_prob >= 0 && drop_prob <= 1, "mask_cond: drop probability must lie in [0, 1], got {}", drop_prob);
-  auto u = lf::rand({cond.size(0)}, gen, cond.device());  // (B,)
   CondDropout r;
-  r.keep = (u >= drop_prob).to(cond.scalar_type());       // 1 = kept
+  r.keep = (u.to(cond.device()) >= drop_prob).to(cond.scalar_type());  // 1 = kept
   r.cond = cond * r.keep.unsqueeze(1);
   return r;
 }

@@ -54,31 +54,47 @@ struct LossTerms {
   std::vector<std::pair<std::string, torch::Tensor>> named() const;
 };
 
+/// Totals over the whole batch for the batch-level denominators of the losses: the valid frames
+/// (sum of the (B, T) frame mask) and the samples whose geometric terms count (sum of the timestep
+/// mask). A data-parallel rank holds a shard of the batch; given the all-reduced totals, each rank's
+/// loss is its share of the whole batch's loss, so the ranks' gradients sum to the one-process
+/// gradient (docs/distributed.md). Negative = this batch's own sums (one process).
+struct BatchTotals {
+  double frames = -1;
+  double timesteps = -1;
+};
+
 // ---- individual terms (unweighted) ----------------------------------------------------------
 // pred / tgt joints are denormalised positions; mask (B, T) float, 1 = valid frame; tmask (B,)
 // float timestep mask (1 = t <= T_BAR).
 
 /// seq_masked_mse: pred, target (B, T, 2, 262) normalised -> mean over valid (b, t, p) of mean_d (.)^2.
-torch::Tensor simple_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask);
+torch::Tensor simple_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
+                          const BatchTotals& totals = {});
 /// DM. pred_joints, tgt_joints (B, T, 2, 22, 3).
 torch::Tensor distance_map_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                const torch::Tensor& mask, const torch::Tensor& tmask);
+                                const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals = {});
 /// JA. pred_joints, tgt_joints (B, T, 2, 22, 3).
 torch::Tensor joint_affinity_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                  const torch::Tensor& mask, const torch::Tensor& tmask);
+                                  const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals = {});
 /// RO (with the whole-batch reduction quirk). pred_joints, tgt_joints (B, T, 2, 22, 3).
 torch::Tensor relative_orientation_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                                        const torch::Tensor& mask, const torch::Tensor& tmask);
+                                        const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals = {});
 /// VEL: one person's joints (B, T, 22, 3); frame mask mask[:, :-1].
 torch::Tensor velocity_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                            const torch::Tensor& mask, const torch::Tensor& tmask);
+                            const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals = {});
 /// BL over the 21 bones of lf::motion::bones(): one person's joints (B, T, 22, 3).
 torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
-                               const torch::Tensor& mask, const torch::Tensor& tmask);
+                               const torch::Tensor& mask, const torch::Tensor& tmask,
+                                const BatchTotals& totals = {});
 /// FC: contacts detected on the PREDICTION (|v|^2 < 0.001 and height < (0.12, 0.05, 0.12, 0.05)
 /// for joints 7, 10, 8, 11), penalising their squared velocity. pred_joints (B, T, 22, 3).
 torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::Tensor& mask,
-                                const torch::Tensor& tmask);
+                                const torch::Tensor& tmask, const BatchTotals& totals = {});
 
 // ---- the full objective ---------------------------------------------------------------------
 
@@ -87,7 +103,7 @@ torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::T
 /// Joints are denormalised with `norm`.
 LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
                          const torch::Tensor& timestep_mask, const motion::Normalizer& norm,
-                         const LossWeights& w = {});
+                         const LossWeights& w = {}, const BatchTotals& totals = {});
 
 /// (t <= t_bar) as float (B,) in `dtype`; t (B,) int64 original timesteps.
 torch::Tensor timestep_mask(const torch::Tensor& t, int64_t t_bar, torch::Dtype dtype = torch::kFloat32);
@@ -104,6 +120,9 @@ using ModelFn = std::function<torch::Tensor(const torch::Tensor& x_t, const torc
 struct TrainingLossOptions {
   int64_t t_bar = kDefaultTBar;
   LossWeights weights{};
+  /// Data parallel: (this shard's frames, its timestep-mask sum) -> the whole batch's totals
+  /// (an all-reduce). Empty = the batch is the whole batch.
+  std::function<BatchTotals(double frames, double timesteps)> totals;
 };
 
 struct TrainingLossResult {
@@ -131,5 +150,7 @@ struct CondDropout {
 /// InterDiffusion.mask_cond: each row of cond (B, W) is zeroed with probability `drop_prob`
 /// (Bernoulli drawn on the CPU from `gen`).
 CondDropout mask_cond(const torch::Tensor& cond, double drop_prob, torch::Generator& gen);
+/// The same with the uniform draws given: row b is dropped when u[b] < drop_prob. u (B,) CPU.
+CondDropout mask_cond(const torch::Tensor& cond, double drop_prob, const torch::Tensor& u);
 
 }  // namespace lf::train

@@ -15,6 +15,7 @@
 #include "lf/io/npy.h"
 #include "lf/model/intergen.h"
 #include "lf/motion/features.h"
+#include "lf/motion/skeleton.h"
 #include "lf/train/losses.h"
 #include "tests/support/testing.h"
 
@@ -191,6 +192,71 @@ TEST(TrainLossSemantics, GeometricTermsIgnoreSamplesAboveTBarButRoDoesNot) {
   EXPECT_GT(std::abs(ro_all - ro_first), 1e-3 * ro_all);
   // No sample below T_BAR: every damped term is 0.
   EXPECT_EQ(tr::relative_orientation_loss(s.pred, s.tgt, s.mask, torch::zeros({2}, torch::kFloat64)).item<double>(), 0);
+}
+
+// Data parallel (issue 18): shards of a batch, each given the whole batch's totals, have losses
+// that sum to the whole batch's loss, term by term (so the ranks' gradients sum to its gradient).
+TEST(TrainLossSemantics, ShardsWithTheWholeBatchTotalsSumToTheWholeBatchLoss) {
+  SmallJoints s;
+  for (const auto& tmask : {s.tmask, torch::tensor({1., 0.}, torch::kFloat64)}) {
+    const tr::BatchTotals totals{s.mask.sum().item<double>(), tmask.sum().item<double>()};
+    auto shard = [&](int64_t b, const torch::Tensor& x) { return x.slice(0, b, b + 1); };
+    using PairTerm = torch::Tensor (*)(const torch::Tensor&, const torch::Tensor&, const torch::Tensor&,
+                                       const torch::Tensor&, const tr::BatchTotals&);
+    const std::vector<std::pair<const char*, PairTerm>> pair_terms = {{"DM", tr::distance_map_loss},
+                                                                      {"JA", tr::joint_affinity_loss},
+                                                                      {"RO", tr::relative_orientation_loss}};
+    for (const auto& [name, f] : pair_terms) {
+      const double whole = f(s.pred, s.tgt, s.mask, tmask, {}).item<double>();
+      double parts = 0;
+      for (int64_t b = 0; b < 2; ++b)
+        parts += f(shard(b, s.pred), shard(b, s.tgt), shard(b, s.mask), shard(b, tmask), totals).item<double>();
+      EXPECT_NEAR(parts, whole, 1e-12 + 1e-9 * std::abs(whole)) << name;
+    }
+    auto pp = s.pred.select(2, 1), tp = s.tgt.select(2, 1);
+    for (int term = 0; term < 3; ++term) {
+      auto f = [&](const torch::Tensor& p, const torch::Tensor& t, const torch::Tensor& m, const torch::Tensor& tm,
+                   const tr::BatchTotals& g) {
+        return term == 0 ? tr::velocity_loss(p, t, m, tm, g)
+                         : term == 1 ? tr::bone_length_loss(p, t, m, tm, g) : tr::foot_contact_loss(p, m, tm, g);
+      };
+      const double whole = f(pp, tp, s.mask, tmask, {}).item<double>();
+      double parts = 0;
+      for (int64_t b = 0; b < 2; ++b)
+        parts += f(shard(b, pp), shard(b, tp), shard(b, s.mask), shard(b, tmask), totals).item<double>();
+      EXPECT_NEAR(parts, whole, 1e-12 + 1e-9 * std::abs(whole)) << "person term " << term;
+    }
+    auto gen = lf::make_generator(3);
+    auto a = lf::randn({2, 4, 2, lf::motion::kFeatDim}, gen).to(torch::kFloat64), b = torch::zeros_like(a);
+    const double whole = tr::simple_loss(a, b, s.mask).item<double>();
+    const double parts = tr::simple_loss(shard(0, a), shard(0, b), shard(0, s.mask), totals).item<double>() +
+                         tr::simple_loss(shard(1, a), shard(1, b), shard(1, s.mask), totals).item<double>();
+    EXPECT_NEAR(parts, whole, 1e-9 * whole) << "simple";
+    // Without the totals a shard's loss is its own mean, not its share.
+    EXPECT_GT(std::abs(tr::simple_loss(shard(0, a), shard(0, b), shard(0, s.mask)).item<double>() +
+                       tr::simple_loss(shard(1, a), shard(1, b), shard(1, s.mask)).item<double>() - whole),
+              0.1 * whole);
+  }
+}
+
+// A solo clip's mirrored partner faces exactly the opposite way: qbetween's 0/0. The target's
+// relative rotation is then half a turn, so the loss and its gradient stay finite.
+TEST(TrainLossSemantics, RelativeOrientationIsFiniteForPeopleFacingExactlyOpposite) {
+  SmallJoints s;
+  auto tgt = s.tgt.clone();  // (2, 4, 2, 22, 3)
+  // Hips across the x axis, person 1 turned half a turn: facings (0, 0, -1) and (0, 0, 1) exactly.
+  auto set_hips = [&](int64_t person, double dx, double z) {
+    auto p = tgt.select(2, person);
+    p.select(-2, lf::motion::kLeftHip).copy_(torch::tensor({-dx, 0.9, z}, torch::kFloat64));
+    p.select(-2, lf::motion::kRightHip).copy_(torch::tensor({dx, 0.9, z}, torch::kFloat64));
+  };
+  set_hips(0, 0.1, 0.0);
+  set_hips(1, -0.1, 2.0);
+  auto pred = (tgt + 0.01 * torch::ones_like(tgt).cumsum(-2)).requires_grad_(true);  // not exactly opposite
+  auto ro = tr::relative_orientation_loss(pred, tgt, s.mask, s.tmask);
+  ASSERT_TRUE(std::isfinite(ro.item<double>())) << ro.item<double>();
+  ro.backward();
+  EXPECT_TRUE(torch::isfinite(pred.grad()).all().item<bool>());
 }
 
 TEST(TrainLossSemantics, LengthMaskAndTimestepMask) {
