@@ -6,6 +6,7 @@ LF_DEBIAN_PACKAGES=(
   cmake g++ make
   libtorch-dev libopenblas0-pthread   # LibTorch 1.13 (CPU); OpenBLAS: without it matmuls are ~20x slower
   libeigen3-dev libyaml-cpp-dev libfmt-dev libgtest-dev zlib1g-dev libutf8proc-dev
+  libgloo-dev                         # Gloo's headers, which c10d's ProcessGroupGloo.hpp includes (docs/distributed.md)
   libopencv-dev                       # optional at build time (rendering); installed for the demo
   python3 python3-torch python3-numpy # checkpoint conversion scripts only
 )

@@ -28,7 +28,7 @@ function(lf_add_test name)
                        PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${LF_TEST_TIMEOUT} ${_fixture_props})
 endfunction()
 
-foreach(mod core io motion text model diffusion data guidance eval render train experiment apps)
+foreach(mod core dist io motion text model diffusion data guidance eval render train experiment apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/CMakeLists.txt)
     add_subdirectory(${mod})
   endif()
