@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
+
 #include "lf/core/error.h"
 #include "lf/core/log.h"
+#include "lf/dist/group.h"
 
 namespace lf::cli {
 
@@ -73,6 +76,29 @@ std::string help_text(const std::string& command, const std::string& usage, cons
   }
   out += "\nexit codes: 0 ok, 1 check failed, 2 bad input, 3 internal error\n";
   return out;
+}
+
+std::shared_ptr<dist::Group> join_job(const std::string& command, const std::string& device, Args& a) {
+  const auto env = dist::read_launch_env();
+  if (!env.distributed()) return dist::Group::single();
+  auto group = dist::Group::join(env, torch::Device(dist::place_device(device, env)));
+  if (!group->is_main()) a.quiet = true;  // one voice: rank 0's
+  if (!a.quiet)
+    std::fprintf(stderr, "lf %s: %d processes (%s backend, %s:%d); rank 0 writes the outputs\n", command.c_str(),
+                 group->size(), group->backend().c_str(), env.master_addr.c_str(), env.master_port);
+  return group;
+}
+
+void require_single_process(const std::string& command) {
+  const auto env = dist::read_launch_env();
+  if (!env.distributed()) return;
+  // torchrun starts the command N times: N copies would write the same outputs. Slurm's variables
+  // are also set in a batch script that runs one copy, so there they are only a warning.
+  LF_CHECK(env.source != "torchrun", "lf {}: runs as one process, but this is {} (only lf train, eval and ablate "
+                                     "run distributed; docs/distributed.md)", command, env.describe());
+  if (env.rank == 0)
+    std::fprintf(stderr, "lf %s: warning: Slurm says %d tasks; lf %s runs as one process and ignores them\n",
+                 command.c_str(), env.world_size, command.c_str());
 }
 
 }  // namespace lf::cli

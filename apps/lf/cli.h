@@ -5,10 +5,15 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "lf/core/config.h"
+
+namespace lf::dist {
+class Group;
+}
 
 namespace lf::cli {
 
@@ -47,5 +52,14 @@ std::string help_text(const std::string& command, const std::string& usage, cons
 
 /// Flags every command accepts (config, set, help, quiet, log-level).
 std::vector<Flag> common_flags(bool with_config);
+
+/// Joins the torch.distributed job this process was launched into (torchrun / Slurm / scripts/
+/// launch.sh variables, lf/dist/launch.h) with a backend for `device`; a single process without
+/// one. Ranks other than 0 become quiet; rank 0 says what it joined (unless quiet).
+std::shared_ptr<dist::Group> join_job(const std::string& command, const std::string& device, Args& a);
+
+/// lf commands that do not run distributed refuse a torchrun launch of several processes (one
+/// clear error); under Slurm's variables they warn and run.
+void require_single_process(const std::string& command);
 
 }  // namespace lf::cli

@@ -5,6 +5,7 @@
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
+#include "lf/dist/group.h"
 #include "lf/experiment/ablate.h"
 #include "lf/io/yaml_config.h"
 
@@ -31,11 +32,12 @@ int cmd_ablate(int argc, char** argv) {
   std::string stem = a.config.substr(a.config.find_last_of('/') + 1);
   stem = stem.substr(0, stem.find_last_of('.'));
   const std::string out = a.get("out", "out/ablate/" + stem);
+  auto group = join_job("ablate", "cpu", a);  // cells split over the processes (Gloo; each cell its own device)
   auto r = experiment::run_ablation(cfg, out, [&](const experiment::AblateProgress& p) {
     if (!a.quiet)
       std::fprintf(stderr, "[%lld/%lld] %-60s %s %.1f s\n", static_cast<long long>(p.cell),
                    static_cast<long long>(p.cells), p.label.c_str(), p.reused ? "(done before)" : "done", p.seconds);
-  });
+  }, group);
   if (!a.quiet) {
     std::fprintf(stderr, "lf ablate: %zu cells (%lld resumed) -> %s/results.{md,csv,json}", r.cells.size(),
                  static_cast<long long>(r.reused), out.c_str());

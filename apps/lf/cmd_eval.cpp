@@ -7,6 +7,7 @@
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
 #include "lf/core/progress.h"
+#include "lf/dist/group.h"
 #include "lf/experiment/evaluate.h"
 #include "lf/io/atomic_file.h"
 #include "lf/io/yaml_config.h"
@@ -35,6 +36,7 @@ int cmd_eval(int argc, char** argv) {
   std::string stem = a.config.substr(a.config.find_last_of('/') + 1);
   stem = stem.substr(0, stem.find_last_of('.'));
   const std::string out = a.get("out", "out/eval/" + stem);
+  auto group = join_job("eval", cfg.generate.device, a);  // items split over the processes
   std::unique_ptr<Progress> bar;
   std::string phase;
   auto res = experiment::run_evaluation(cfg, out, [&](const experiment::EvalProgress& p) {
@@ -44,7 +46,7 @@ int cmd_eval(int argc, char** argv) {
       bar = std::make_unique<Progress>(p.total, phase, a.quiet ? Progress::Mode::kSilent : Progress::Mode::kAuto);
     }
     bar->update(p.done);
-  });
+  }, group);
   if (bar) bar->finish();
   if (!a.quiet) {
     std::fprintf(stderr, "lf eval: %lld items, %lld generated, %lld from the cache -> %s/results.{md,csv,json}\n",

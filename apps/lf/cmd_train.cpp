@@ -9,6 +9,7 @@
 #include "lf/core/interrupt.h"
 #include "lf/core/progress.h"
 #include "lf/data/interhuman.h"
+#include "lf/dist/group.h"
 #include "lf/experiment/pipeline.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/preprocess.h"
@@ -93,9 +94,10 @@ int cmd_train(int argc, char** argv) {
     auto tok = std::make_shared<text::ClipTokenizer>(text::ClipTokenizer::from_file(cfg.vocab));
     tokenize = [tok, context](const std::vector<std::string>& t) { return tok->tokenize(t, context, true); };
   }
-  train::Trainer trainer(cfg, tokenize);
+  auto group = join_job("train", cfg.device, a);  // data parallel when launched with several processes
+  train::Trainer trainer(cfg, tokenize, group);
   if (words) trainer.set_checkpoint_meta(train::kMetaTextVocab, experiment::word_vocab_json(*words, context));
-  io::save_config(cfg.out_dir + "/config.yaml", cfg);
+  if (group->is_main()) io::save_config(cfg.out_dir + "/config.yaml", cfg);
 
   Progress bar(cfg.steps - trainer.step(), "train", a.quiet ? Progress::Mode::kSilent : Progress::Mode::kAuto);
   const int64_t first = trainer.step();
@@ -119,7 +121,7 @@ int cmd_train(int argc, char** argv) {
                  "finished its schedule\n", cfg.time_limit_s, static_cast<long long>(result.last_step),
                  static_cast<long long>(cfg.steps));
   std::string png = cfg.out_dir + "/loss_curve.png";
-  if (render::render_available() && !result.losses.empty()) draw_loss_curve(png, result);
+  if (group->is_main() && render::render_available() && !result.losses.empty()) draw_loss_curve(png, result);
   if (!a.quiet)
     std::fprintf(stderr, "lf train: steps %lld -> %lld in %.1f s -> %s%s\n", static_cast<long long>(result.first_step),
                  static_cast<long long>(result.last_step), result.seconds, result.final_checkpoint.c_str(),

@@ -10,6 +10,7 @@
 #include "lf/core/interrupt.h"
 #include "lf/core/log.h"
 #include "lf/core/shapes.h"
+#include "lf/dist/launch.h"
 
 namespace {
 
@@ -58,7 +59,14 @@ int main(int argc, char** argv) {
       return lf::cli::kExitOk;
     }
     // Ctrl-C / SIGTERM: long commands stop at their next safe point and say how to resume.
-    if (cmd == "train" || cmd == "ablate" || cmd == "eval") lf::install_stop_handlers();
+    bool help = false;
+    for (int i = 2; i < argc; ++i) help = help || std::strcmp(argv[i], "--help") == 0;
+    if (cmd == "train" || cmd == "ablate" || cmd == "eval") {
+      lf::install_stop_handlers();
+      if (!help) lf::dist::read_launch_env();  // a bad launch variable is an error before any work
+    } else if (!help) {
+      lf::cli::require_single_process(cmd);  // only train / eval / ablate run distributed
+    }
     for (const auto& c : kCommands)
       if (cmd == c.name) return c.fn(argc, argv);
     std::fprintf(stderr, "lf: unknown command '%s'\n", cmd.c_str());

@@ -12,6 +12,7 @@
 #include "lf/core/interrupt.h"
 #include "lf/core/strings.h"
 #include "lf/core/timer.h"
+#include "lf/dist/group.h"
 #include "lf/experiment/evaluate.h"
 #include "lf/experiment/generate.h"
 #include "lf/experiment/tables.h"
@@ -278,8 +279,10 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
 }
 
 AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
-                          const std::function<void(const AblateProgress&)>& progress) {
+                          const std::function<void(const AblateProgress&)>& progress,
+                          std::shared_ptr<dist::Group> group_ptr) {
   validate_all(cfg);
+  auto group = group_ptr ? group_ptr : dist::Group::single();
   AblateResult r;
   r.cells = expand_cells(cfg);
   std::vector<GridAxis> axes;
@@ -302,7 +305,10 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
 
   const fs::path out(out_dir), cells_dir = out / "cells";
   for (const auto& m : cfg.metrics) r.values[m].assign(r.cells.size(), {});
-  for (size_t i = 0; i < r.cells.size(); ++i) {
+  // With several ranks, rank k runs cells k, k + R, k + 2R, ... and the values are gathered.
+  io::Json mine = io::Json::array();  // {"cell", "reused", "values"} of the cells this rank ran
+  dist::run_collectively(*group, [&] {
+  for (size_t i = static_cast<size_t>(group->rank()); i < r.cells.size(); i += static_cast<size_t>(group->size())) {
     const auto& c = r.cells[i];
     const fs::path dir = cells_dir / c.id;
     std::map<std::string, std::vector<double>> vals;
@@ -313,12 +319,14 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
                                     "resume (finished cells are reused)", i, r.cells.size()));
     if (!reused && eval_kind) {
       fs::create_directories(dir);
+      eval_cfgs[i].generate.device = dist::place_device(eval_cfgs[i].generate.device, group->env());
       io::save_config((dir / "config.yaml").string(), eval_cfgs[i]);
       auto res = run_evaluation(eval_cfgs[i], (dir / "eval").string());
       vals = res.values.at(cfg.method);
       io::write_json((dir / "cell.json").string(), cell_json(c, seeds, vals, timer.seconds()));
     } else if (!reused) {
       fs::create_directories(dir);
+      gen_cfgs[i].device = dist::place_device(gen_cfgs[i].device, group->env());
       io::save_config((dir / "config.yaml").string(), gen_cfgs[i]);
       for (int64_t seed : cfg.seeds) {
         GenerateConfig g = gen_cfgs[i];
@@ -330,12 +338,30 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
       }
       io::write_json((dir / "cell.json").string(), cell_json(c, seeds, vals, timer.seconds()));
     }
-    r.reused += reused;
-    for (const auto& m : cfg.metrics)
-      if (vals.count(m)) r.values[m][i] = vals[m];
+    io::Json done = io::Json::object();
+    done.set("cell", io::Json(static_cast<int64_t>(i)));
+    done.set("reused", io::Json(reused));
+    io::Json v = io::Json::object();
+    for (const auto& kv : vals) v.set(kv.first, io::Json::array_of(kv.second));
+    done.set("values", v);
+    mine.push_back(done);
     if (progress) progress({static_cast<int64_t>(i) + 1, static_cast<int64_t>(r.cells.size()), c.label, reused,
                             timer.seconds()});
   }
+  });
+  for (const auto& part : group->all_gather(mine.dump())) {
+    const auto cells = io::parse_json(part, "ablation cells of a rank");
+    for (const auto& done : cells.as_array()) {
+      const auto i = static_cast<size_t>(done.at("cell").as_int());
+      r.reused += done.at("reused").as_bool();
+      for (const auto& kv : done.at("values").as_object()) {
+        if (!r.values.count(kv.first)) continue;
+        auto& dst = r.values[kv.first][i];
+        for (const auto& x : kv.second.as_array()) dst.push_back(x.as_number());
+      }
+    }
+  }
+  if (!group->is_main()) return r;  // rank 0 writes the tables and plots
 
   // Tables: Markdown with mean ± CI, CSV with one number per cell.
   Table md, csv;

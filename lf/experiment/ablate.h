@@ -16,11 +16,16 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "lf/core/config.h"
 #include "lf/io/json.h"
+
+namespace lf::dist {
+class Group;
+}
 
 namespace lf::experiment {
 
@@ -75,8 +80,11 @@ struct AblateResult {
 
 /// Validates every cell's resolved config first (nothing is run or written when one is bad),
 /// then runs the missing cells and writes the tables and plots into `out_dir`.
+/// With a `group` of several ranks (lf/dist/group.h) rank k runs cells k, k + R, ... (progress
+/// reports its own), the values are gathered and rank 0 writes the tables (docs/distributed.md).
 AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
-                          const std::function<void(const AblateProgress&)>& progress = nullptr);
+                          const std::function<void(const AblateProgress&)>& progress = nullptr,
+                          std::shared_ptr<dist::Group> group = nullptr);
 
 /// The replication values of a generation's metrics (report.json "metrics" + timings) by name:
 /// per sample (per_sample when num_samples > 1); foot_skating_ratio / bone_length_std_m are the

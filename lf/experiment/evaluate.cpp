@@ -11,6 +11,7 @@
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
 #include "lf/core/timer.h"
+#include "lf/dist/group.h"
 #include "lf/eval/metrics.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/io/atomic_file.h"
@@ -103,33 +104,73 @@ Items draw_items(const data::InterHumanDataset& ds, int64_t n, torch::Generator&
   return {b.motions, b.lengths, b.texts, b.names};
 }
 
-/// Embeds (motions, texts) in shuffled batches of `bs` (drop_last), like the reference loaders.
+/// Embeds (motions, texts) in shuffled batches of `bs` (drop_last), like the reference loaders;
+/// InterCLIP returns each batch's rows sorted by length. With several ranks each rank embeds the
+/// rows it owns (items [lo, hi)) in its own batches, un-sorts them, and every rank assembles all
+/// rows in the one-process order: shuffled positions, each batch of bs sorted by length (a row's
+/// embedding does not depend on the other rows of its batch).
 struct Embedded {
   torch::Tensor text, motion;  // (M, 512) in batch order, M = floor(N / bs) * bs
 };
 Embedded embed(eval::InterCLIP& clip, const text::ClipTokenizer& tok, const torch::Tensor& motions,
                const torch::Tensor& lens, const std::vector<std::string>& texts, int64_t bs, torch::Generator& gen,
-               bool with_text) {
-  const int64_t n = motions.size(0);
+               bool with_text, dist::Group& group, int64_t lo, int64_t hi) {
+  const int64_t n = motions.size(0), used = (n / bs) * bs;
   auto perm = torch::randperm(n, gen, torch::kInt64);
+  const bool sharded = group.size() > 1;
+  std::vector<int64_t> mine;  // positions in the shuffled order whose item this rank embeds
+  for (int64_t p = 0; p < used; ++p) {
+    const int64_t i = perm[p].item<int64_t>();
+    if (!sharded || (i >= lo && i < hi)) mine.push_back(p);
+  }
   const auto dev = clip->latent_scale.device();
+  const int64_t width = clip->config().emb_dim;
   std::vector<torch::Tensor> te, me;
   torch::NoGradGuard ng;
-  for (int64_t s = 0; s + bs <= n; s += bs) {
-    auto idx = perm.slice(0, s, s + bs);
-    auto m = motions.index_select(0, idx).to(dev);  // (bs, L, 524)
+  for (size_t s = 0; s < mine.size(); s += static_cast<size_t>(bs)) {
+    std::vector<int64_t> rows;
+    for (size_t k = s; k < std::min(mine.size(), s + static_cast<size_t>(bs)); ++k)
+      rows.push_back(perm[mine[k]].item<int64_t>());
+    auto idx = torch::tensor(rows, torch::kInt64);
+    auto m = motions.index_select(0, idx).to(dev);  // (b, L, 524)
     auto l = lens.index_select(0, idx).to(dev);
+    torch::Tensor t_emb, m_emb;  // (b, 512), rows sorted by length
     if (with_text) {
       std::vector<std::string> tx;
-      for (int64_t k = 0; k < bs; ++k) tx.push_back(texts[static_cast<size_t>(idx[k].item<int64_t>())]);
+      for (int64_t r : rows) tx.push_back(texts[static_cast<size_t>(r)]);
       auto co = clip->co_embeddings(m, l, tok.tokenize(tx, clip->config().clip_context_length).to(dev));
-      te.push_back(co.text_emb.cpu());
-      me.push_back(co.motion_emb.cpu());
+      t_emb = co.text_emb.cpu();
+      m_emb = co.motion_emb.cpu();
     } else {
-      me.push_back(clip->motion_embeddings(m, l).cpu());
+      m_emb = clip->motion_embeddings(m, l).cpu();
     }
+    if (sharded) {  // back to this batch's row order
+      auto order = eval::length_order(l.cpu());
+      m_emb = torch::zeros_like(m_emb).index_copy_(0, order, m_emb);
+      if (with_text) t_emb = torch::zeros_like(t_emb).index_copy_(0, order, t_emb);
+    }
+    me.push_back(m_emb);
+    if (with_text) te.push_back(t_emb);
   }
-  return {with_text ? torch::cat(te) : torch::Tensor(), torch::cat(me)};
+  auto cat = [&](std::vector<torch::Tensor>& parts) {  // (rows of this rank, 512)
+    return parts.empty() ? torch::zeros({0, width}) : torch::cat(parts);
+  };
+  auto lm = cat(me), lt = with_text ? cat(te) : torch::Tensor();
+  if (!sharded) return {lt, lm};
+  // Every rank's rows at their shuffled positions, then each batch of bs in InterCLIP's length order.
+  const auto where = group.all_gather(torch::tensor(mine, torch::kInt64));
+  std::vector<torch::Tensor> orders;
+  for (int64_t s = 0; s < used; s += bs)
+    orders.push_back(eval::length_order(lens.index_select(0, perm.slice(0, s, s + bs))) + s);
+  const auto batch_order = torch::cat(orders);  // (used,) position of each output row
+  auto place = [&](const torch::Tensor& part) {
+    const auto parts = group.all_gather(part);
+    auto all = torch::zeros({used, width}, part.options());
+    for (size_t r = 0; r < parts.size(); ++r)
+      if (parts[r].size(0) > 0) all.index_copy_(0, where[r], parts[r]);
+    return all.index_select(0, batch_order);
+  };
+  return {with_text ? place(lt) : torch::Tensor(), place(lm)};
 }
 
 std::vector<LeaderTarget> gt_targets(const torch::Tensor& pair, int64_t len, const std::vector<int64_t>& leaders,
@@ -153,8 +194,11 @@ void check_same_config(const fs::path& file, const std::string& yaml) {
 }  // namespace
 
 EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
-                          const std::function<void(const EvalProgress&)>& progress) {
+                          const std::function<void(const EvalProgress&)>& progress,
+                          std::shared_ptr<dist::Group> group_ptr) {
   validate_all(cfg);
+  auto group = group_ptr ? group_ptr : dist::Group::single();
+  cfg.generate.device = dist::place_device(cfg.generate.device, group->env());
   const auto& pc = cfg.protocol;
   data::InterHumanDataset ds(cfg.data);
   const int64_t n = pc.max_items > 0 ? std::min(pc.max_items, ds.size()) : ds.size();
@@ -189,16 +233,19 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
 
   const fs::path out(out_dir);
   fs::create_directories(out);
-  check_same_config(out / "eval_config.yaml", io::to_yaml(cfg));
+  dist::run_collectively(*group, [&] {  // rank 0 owns the folder's config
+    if (group->is_main()) check_same_config(out / "eval_config.yaml", io::to_yaml(cfg));
+  });
 
   EvalResult res;
   res.items = n;
+  const auto [lo, hi] = dist::shard_range(n, group->rank(), group->size());  // the items this rank generates
   const int64_t F = 2 * motion::kFeatDim;
   for (int64_t r = 0; r < pc.replications; ++r) {
     auto gen = make_generator(mix(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)));
     const Items gt = draw_items(ds, n, gen);     // the GT pass (FID reference)
     const Items base = draw_items(ds, n, gen);   // the items generated for (captions, lengths, paths)
-    const auto gt_emb = embed(clip, tok, gt.motions, gt.lens, gt.texts, pc.batch_size, gen, false).motion;
+    const auto gt_emb = embed(clip, tok, gt.motions, gt.lens, gt.texts, pc.batch_size, gen, false, *group, lo, hi).motion;
     std::set<int64_t> mm_set;
     torch::Tensor mm_idx;
     if (pc.mm_samples > 0) {
@@ -212,9 +259,9 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
       double seconds = 0;
       int64_t timed = 0;
       const fs::path cache = out / "cache" / method / fmt::format("r{}", r);
-      if (method != "ground_truth") {
+      if (method != "ground_truth") dist::run_collectively(*group, [&] {
         fs::create_directories(cache);
-        for (int64_t i = 0; i < n; ++i) {
+        for (int64_t i = lo; i < hi; ++i) {
           const int64_t len = base.lens[i].item<int64_t>();
           const int64_t reps = mm_set.count(i) ? pc.mm_repeats : 1;
           const fs::path file = cache / fmt::format("{:05d}_{}.npy", i, base.names[static_cast<size_t>(i)]);
@@ -252,18 +299,18 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
           motions[i].zero_();
           motions[i].slice(0, 0, len).copy_(m[0]);
           if (reps > 1) mm_motions[i] = m;
-          if (progress) progress({fmt::format("r{} {}: generate", r + 1, method), i + 1, n});
+          if (progress) progress({fmt::format("r{} {}: generate", r + 1, method), i + 1 - lo, hi - lo});
         }
-      }
+      });
       if (progress) progress({fmt::format("r{} {}: embed", r + 1, method), 0, 1});
-      const auto em = embed(clip, tok, motions, base.lens, base.texts, pc.batch_size, gen, true);
+      const auto em = embed(clip, tok, motions, base.lens, base.texts, pc.batch_size, gen, true, *group, lo, hi);
       const auto ms = eval::matching_score(em.text, em.motion, pc.batch_size, /*drop_last=*/true);
       for (int64_t k = 0; k < eval::kTopK; ++k)
         vals[fmt::format("r_precision_top{}", k + 1)].push_back(ms.r_precision[static_cast<size_t>(k)]);
       vals["mm_dist"].push_back(ms.mm_dist);
       vals["fid"].push_back(eval::fid(gt_emb, em.motion).fid);
       vals["diversity"].push_back(eval::diversity(em.motion, gen, pc.diversity_times));
-      if (!mm_motions.empty()) {
+      if (method != "ground_truth" && !mm_set.empty()) {
         std::vector<torch::Tensor> per;
         torch::NoGradGuard ng;
         for (const auto& kv : mm_motions) {
@@ -271,11 +318,13 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
           auto l = torch::full({m.size(0)}, m.size(1), torch::TensorOptions().dtype(torch::kInt64).device(dev));
           per.push_back(clip->encode_motion(m, l).cpu());  // (R, 512)
         }
-        vals["multimodality"].push_back(eval::multimodality(torch::stack(per), gen, pc.mm_times));
+        // Owners' items in item order: the ranks' contiguous shards, gathered in rank order.
+        auto mine = per.empty() ? torch::zeros({0, pc.mm_repeats, cfg.evaluator.emb_dim}) : torch::stack(per);
+        vals["multimodality"].push_back(eval::multimodality(torch::cat(group->all_gather(mine)), gen, pc.mm_times));
       }
       // Control and physics metrics per item against its ground-truth leader path, then the mean.
       std::map<std::string, double> sums;
-      for (int64_t i = 0; i < n; ++i) {
+      for (int64_t i = lo; i < hi; ++i) {
         const int64_t len = base.lens[i].item<int64_t>();
         auto pair = motions[i].slice(0, 0, len).view({len, kPersons, motion::kFeatDim});
         auto joints = motion::positions(pair).permute({1, 0, 2, 3});  // (2, len, 22, 3)
@@ -287,12 +336,27 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
             sums[kv.first] += 0.5 * (kv.second[0].as_number() + kv.second[1].as_number());
         }
       }
-      for (const auto& name : eval_metric_names())
-        if (sums.count(name)) vals[name].push_back(sums[name] / static_cast<double>(n));
+      // Summed over the ranks: every metric's sum and whether it exists, the sampling time.
+      std::vector<double> totals;
+      for (const auto& name : eval_metric_names()) {
+        totals.push_back(sums.count(name) ? sums[name] : 0.0);
+        totals.push_back(sums.count(name) ? 1.0 : 0.0);
+      }
+      totals.push_back(seconds);
+      totals.push_back(static_cast<double>(timed));
+      totals = group->all_reduce_sum(totals);
+      const auto& names = eval_metric_names();
+      for (size_t k = 0; k < names.size(); ++k)
+        if (totals[2 * k + 1] > 0) vals[names[k]].push_back(totals[2 * k] / static_cast<double>(n));
+      seconds = totals[totals.size() - 2];
+      timed = static_cast<int64_t>(totals.back());
       if (timed > 0) vals["sample_s"].push_back(seconds / static_cast<double>(timed));
     }
   }
-  write_eval_report(cfg, res, out_dir);
+  const auto counts = group->all_reduce_sum({static_cast<double>(res.cached), static_cast<double>(res.generated)});
+  res.cached = static_cast<int64_t>(counts[0]);
+  res.generated = static_cast<int64_t>(counts[1]);
+  if (group->is_main()) write_eval_report(cfg, res, out_dir);  // only rank 0 writes the tables
   return res;
 }
 

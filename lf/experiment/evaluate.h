@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@
 #include "lf/data/interhuman.h"
 #include "lf/eval/evaluator.h"
 #include "lf/experiment/generate.h"
+
+namespace lf::dist {
+class Group;
+}
 
 namespace lf::experiment {
 
@@ -68,8 +73,12 @@ struct EvalResult {
 
 /// Runs the protocol into out_dir (resuming from its cache). Every input is checked before the
 /// first generation (dataset, evaluator checkpoint, model checkpoint, sizes of the protocol).
+/// With a `group` of several ranks (lf/dist/group.h) each rank generates, caches and embeds its
+/// contiguous shard of the items (progress counts its own); the embeddings and sums are gathered
+/// and every rank computes the same tables, which rank 0 writes (docs/distributed.md).
 EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
-                          const std::function<void(const EvalProgress&)>& progress = nullptr);
+                          const std::function<void(const EvalProgress&)>& progress = nullptr,
+                          std::shared_ptr<dist::Group> group = nullptr);
 
 /// Writes results.md / results.csv / results.json of `res` into out_dir (run_evaluation calls it).
 void write_eval_report(const EvalConfig& cfg, const EvalResult& res, const std::string& out_dir);

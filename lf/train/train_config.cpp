@@ -56,6 +56,8 @@ void TrainConfig::visit_fields(lf::FieldVisitor& v) {
           {"clip: CLIP BPE file `vocab`; words: a word vocabulary of the captions, embedded with the statistics in "
            "every checkpoint", {}, {"clip", "words"}});
   v.field("overfit_batch", overfit_batch, {"debugging: reuse step 1's batch, t and noise every step"});
+  v.field("grad_bucket_mb", grad_bucket_mb, {"data parallel (WORLD_SIZE > 1): gradients are summed over the ranks in "
+                                             "buckets of this many MiB (DDP's bucket_cap_mb)", lf::Range{0.001, 4096}});
 }
 
 void TrainConfig::validate() const {

@@ -17,6 +17,7 @@
 #include "lf/core/interrupt.h"
 #include "lf/core/random.h"
 #include "lf/diffusion/schedule.h"
+#include "lf/dist/group.h"
 #include "lf/io/checkpoint.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
@@ -31,6 +32,14 @@ namespace {
 
 constexpr uint64_t kSeedStride = 1000003;  // step generators: seed * stride + step
 constexpr uint64_t kValSeedOffset = 777;   // the validation batch's generator
+constexpr uint64_t kRankDropoutStride = 7919;  // rank r's dropout generator: step seed + r * stride
+
+uint64_t mix(uint64_t a, uint64_t b) {  // splitmix64 of a combined with b: item b's generator of a step
+  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E5Bull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
 constexpr const char* kFormat = "lf-train-checkpoint";
 
 double now_s() {
@@ -59,6 +68,7 @@ std::pair<torch::Tensor, torch::Tensor> feature_stats(const std::vector<data::In
 struct Trainer::State {
   TrainConfig cfg;
   TokenizeFn tokenize;
+  std::shared_ptr<dist::Group> group;  // data parallel: this rank's place (a world of one by default)
   torch::Device device{torch::kCPU};
   std::unique_ptr<ClipDataset> clips;
   std::unique_ptr<data::InterHumanDataset> ih_train, ih_val;
@@ -75,12 +85,14 @@ struct Trainer::State {
   std::vector<std::pair<std::string, io::Json>> extra_meta;  // set_checkpoint_meta
   torch::Tensor val_t, val_noise;
 
-  /// One step's random draws, in order: the batch, its timesteps and noise; `gen` continues with
-  /// the text dropout. A pure function of (seed, draw step), so workers may prepare it ahead.
+  /// One step's random draws for this rank's shard of the batch: its items, timesteps, noise and
+  /// text-dropout draws. The whole batch's item indices, timesteps and dropout draws come from
+  /// the step's generator, each item's crop / order / noise from its own generator (step, item),
+  /// so a rank reads only its items and any number of ranks draws exactly what one process does.
+  /// A pure function of (seed, draw step), so workers may prepare it ahead.
   struct Prepared {
     data::InterHumanBatch batch;
-    torch::Tensor t, noise;
-    torch::Generator gen;
+    torch::Tensor t, noise, keep_u;  // (b,), (b, L, 524), (b,) for this shard's b items
   };
   std::deque<std::pair<int64_t, std::future<Prepared>>> ahead;  // (draw step, its batch) in step order
 
@@ -88,12 +100,24 @@ struct Trainer::State {
     return static_cast<uint64_t>(cfg.seed) * kSeedStride + static_cast<uint64_t>(draw_step);
   }
   int64_t draw_step_of(int64_t step_index) const { return cfg.overfit_batch ? 0 : step_index; }
-  Prepared prepare(int64_t draw_step) {
-    auto gen = make_generator(step_seed(draw_step));
-    auto batch = draw_batch(cfg.batch_size, gen, false);
-    auto t = sample_timesteps(batch.motions.size(0), schedule.size(), gen);
-    auto noise = lf::randn(batch.motions.sizes(), gen);
-    return {std::move(batch), t, noise, gen};
+  Prepared prepare(int64_t draw_step) { return draw(cfg.batch_size, step_seed(draw_step), false); }
+  Prepared draw(int64_t n, uint64_t seed, bool val) {
+    auto gen = make_generator(seed);
+    const int64_t size = clips ? clips->size() : (val ? ih_val : ih_train)->size();
+    std::vector<int64_t> idx;
+    for (int64_t i = 0; i < n; ++i) idx.push_back(randint(size, gen));
+    auto t = sample_timesteps(n, schedule.size(), gen);
+    auto u = lf::rand({n}, gen);
+    const auto [lo, hi] = dist::shard_range(n, group->rank(), group->size());
+    std::vector<data::InterHumanItem> items;
+    std::vector<torch::Tensor> noise;
+    for (int64_t i = lo; i < hi; ++i) {
+      auto g = make_generator(mix(seed, static_cast<uint64_t>(i)));
+      const auto k = idx[static_cast<size_t>(i)];
+      items.push_back(clips ? clips->get(k, g) : (val ? ih_val : ih_train)->get(k, g));
+      noise.push_back(lf::randn({items.back().motion1.size(0), 2 * motion::kFeatDim}, g));  // (L, 524)
+    }
+    return {data::collate(items), t.slice(0, lo, hi), torch::stack(noise), u.slice(0, lo, hi)};
   }
   /// The prepared draws of step `step_index`, keeping data_workers steps in flight.
   Prepared next(int64_t step_index) {
@@ -110,12 +134,12 @@ struct Trainer::State {
     return p;
   }
 
-  data::InterHumanBatch draw_batch(int64_t n, torch::Generator& gen, bool val) {
+  /// The statistics' batches (every rank draws them all, alike).
+  data::InterHumanBatch draw_batch(int64_t n, torch::Generator& gen) {
     if (clips) return clips->sample_batch(n, gen);
-    auto& ds = val ? *ih_val : *ih_train;
     std::vector<int64_t> idx;
-    for (int64_t i = 0; i < n; ++i) idx.push_back(randint(ds.size(), gen));
-    return ds.get_batch(idx, gen);
+    for (int64_t i = 0; i < n; ++i) idx.push_back(randint(ih_train->size(), gen));
+    return ih_train->get_batch(idx, gen);
   }
 
   /// clipTransEncoder + clip_ln at the EOT, with gradient; the frozen CLIP tower output is cached.
@@ -148,6 +172,11 @@ struct Trainer::State {
     };
     TrainingLossOptions o;
     o.t_bar = cfg.t_bar;
+    if (group->size() > 1)  // this shard's share of the whole batch's loss
+      o.totals = [this](double frames, double timesteps) {
+        const auto v = group->all_reduce_sum({frames, timesteps});
+        return BatchTotals{v[0], v[1]};
+      };
     return training_losses(fn, schedule, *norm, b.motions.to(device), t, noise.to(device), mask, o);
   }
 
@@ -159,12 +188,16 @@ struct Trainer::State {
 
 // ---- Trainer --------------------------------------------------------------------------------
 
-Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize) : s_(std::make_unique<State>()) {
+Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Group> group)
+    : s_(std::make_unique<State>()) {
   validate_all(cfg);
   LF_CHECK(static_cast<bool>(tokenize), "Trainer: no tokenizer given");
   auto& s = *s_;
   s.cfg = std::move(cfg);
   s.tokenize = std::move(tokenize);
+  s.group = group ? std::move(group) : dist::Group::single();
+  LF_CHECK(s.cfg.batch_size >= s.group->size(), "batch_size: got {}, expected at least one sample per rank ({} ranks)",
+           s.cfg.batch_size, s.group->size());
   s.device = torch::Device(s.cfg.device);
   if (s.cfg.tf32 && s.device.is_cuda()) at::globalContext().setFloat32MatmulPrecision("high");
   if (s.cfg.source == "bvh") {
@@ -220,7 +253,7 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize) : s_(std::make_unique<Sta
     auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset + 1);
     std::vector<data::InterHumanBatch> batches;
     for (int64_t left = s.cfg.stats_samples; left > 0; left -= s.cfg.batch_size)
-      batches.push_back(s.draw_batch(std::min(left, s.cfg.batch_size), gen, false));
+      batches.push_back(s.draw_batch(std::min(left, s.cfg.batch_size), gen));
     auto [mean, std] = feature_stats(batches);
     s.norm = motion::Normalizer(mean, std);
   }
@@ -243,15 +276,25 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize) : s_(std::make_unique<Sta
       }
     }
   }
-  fs::create_directories(s.cfg.out_dir);
-  s.save_stats(s.cfg.out_dir);
+  if (s.group->is_main()) {  // only rank 0 writes
+    fs::create_directories(s.cfg.out_dir);
+    s.save_stats(s.cfg.out_dir);
+  }
+  if (s.group->size() > 1) {  // every rank starts from rank 0's weights (like DDP)
+    std::vector<torch::Tensor> state;
+    for (auto& p : s.net->parameters()) state.push_back(p);
+    for (auto& b : s.net->buffers()) state.push_back(b);
+    s.group->broadcast(state);
+  }
 
   if (s.cfg.val_every > 0) {
-    auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset);
     int64_t n = s.cfg.val_batch > 0 ? s.cfg.val_batch : s.cfg.batch_size;
-    s.val_batch = s.draw_batch(n, gen, true);
-    s.val_t = sample_timesteps(n, s.schedule.size(), gen).to(s.device);
-    s.val_noise = lf::randn(s.val_batch.motions.sizes(), gen);
+    LF_CHECK(n >= s.group->size(), "val_batch: got {}, expected at least one sample per rank ({} ranks)", n,
+             s.group->size());
+    auto v = s.draw(n, static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset, true);
+    s.val_batch = std::move(v.batch);
+    s.val_t = v.t.to(s.device);
+    s.val_noise = v.noise;
   }
 }
 
@@ -266,12 +309,13 @@ TrainStats Trainer::train_step() {
   auto& s = *s_;
   const double t0 = now_s();
   auto prep = s.next(s.step);
-  torch::manual_seed(s.step_seed(s.draw_step_of(s.step)));  // dropout of this step (reproducible on resume)
+  // Dropout of this step (reproducible on resume), each rank its own.
+  torch::manual_seed(s.step_seed(s.draw_step_of(s.step)) + static_cast<uint64_t>(s.group->rank()) * kRankDropoutStride);
   auto& batch = prep.batch;
   const auto& t = prep.t;
   const auto& noise = prep.noise;
-  const int64_t B = batch.motions.size(0);
-  auto cond = mask_cond(s.encode(batch.texts), s.cfg.cond_drop_prob, prep.gen).cond;  // (B, W)
+  const int64_t B = s.cfg.batch_size;  // the whole batch (this rank holds its shard)
+  auto cond = mask_cond(s.encode(batch.texts), s.cfg.cond_drop_prob, prep.keep_u).cond;  // (b, W)
 
   const double lr = learning_rate(s.cfg.optim, s.step, s.cfg.steps);
   for (auto& g : s.opt->param_groups()) static_cast<torch::optim::AdamWOptions&>(g.options()).lr(lr);
@@ -279,6 +323,7 @@ TrainStats Trainer::train_step() {
   s.opt->zero_grad();
   auto r = s.losses(batch, cond, t.to(s.device), noise);
   r.terms.total.backward();
+  dist::all_reduce_gradients(*s.group, s.params, static_cast<int64_t>(s.cfg.grad_bucket_mb * (1 << 20)));
   double max_norm = s.cfg.optim.grad_clip > 0 ? s.cfg.optim.grad_clip : std::numeric_limits<double>::infinity();
   double gnorm = torch::nn::utils::clip_grad_norm_(s.params, max_norm);
   s.opt->step();
@@ -292,8 +337,12 @@ TrainStats Trainer::train_step() {
   TrainStats st;
   st.step = s.step;
   st.lr = lr;
-  for (const auto& [k, v] : r.terms.named()) st.terms.emplace_back(k, v.item<double>());
-  st.total = r.terms.total.item<double>();
+  std::vector<double> shares;  // this rank's share of each term; their sum is the whole batch's
+  for (const auto& kv : r.terms.named()) shares.push_back(kv.second.item<double>());
+  shares = s.group->all_reduce_sum(shares);
+  const auto names = r.terms.named();
+  for (size_t k = 0; k < names.size(); ++k) st.terms.emplace_back(names[k].first, shares[k]);
+  st.total = shares[12];  // "total" (LossTerms::named order)
   st.grad_norm = gnorm;
   st.samples_per_s = static_cast<double>(B) / std::max(now_s() - t0, 1e-9);
   return st;
@@ -306,12 +355,13 @@ double Trainer::validation_loss() {
   s.net->eval();
   auto r = s.losses(s.val_batch, s.encode(s.val_batch.texts), s.val_t, s.val_noise);
   s.net->train();
-  return r.terms.total.item<double>();
+  return s.group->all_reduce_sum({r.terms.total.item<double>()})[0];
 }
 
 std::string Trainer::save_checkpoint(const std::string& stem) {
   auto& s = *s_;
   fs::path base = fs::path(s.cfg.out_dir) / stem;
+  if (!s.group->is_main()) return base.string() + ".pt";  // only rank 0 writes
   auto meta = io::Json::object();
   meta.set("format", io::Json(std::string(kFormat)));
   meta.set("step", io::Json(s.step));
@@ -357,12 +407,16 @@ TrainResult Trainer::run(const StepCallback& cb) {
   res.first_step = s.step;
   const double start = now_s();
   fs::path csv_path = fs::path(s.cfg.out_dir) / "train_log.csv";
+  const bool main = s.group->is_main();  // only rank 0 logs
   const bool fresh = s.step == 0 || !fs::exists(csv_path);
-  std::ofstream csv(csv_path, fresh ? std::ios::trunc : std::ios::app);
-  LF_CHECK(csv.good(), "{}: cannot write the training log", csv_path.string());
+  std::ofstream csv;
+  if (main) {
+    csv.open(csv_path, fresh ? std::ios::trunc : std::ios::app);
+    LF_CHECK(csv.good(), "{}: cannot write the training log", csv_path.string());
+  }
   std::vector<std::string> keys;
   for (const auto& kv : LossTerms{}.named()) keys.push_back(kv.first);
-  if (fresh) {
+  if (fresh && main) {
     csv << "step,lr";
     for (const auto& k : keys) csv << "," << k;
     csv << ",grad_norm,val_total,samples_per_s,elapsed_s\n";
@@ -378,7 +432,7 @@ TrainResult Trainer::run(const StepCallback& cb) {
     if (s.cfg.checkpoint_every > 0 && st.step % s.cfg.checkpoint_every == 0)
       st.checkpoint = save_checkpoint(fmt::format("ckpt_{}", st.step));
     res.losses.push_back(st.total);
-    if (st.step % s.cfg.log_every == 0 || st.validated || st.step == s.cfg.steps) {
+    if (main && (st.step % s.cfg.log_every == 0 || st.validated || st.step == s.cfg.steps)) {
       csv << st.step << "," << fmt::format("{:.6g}", st.lr);
       for (const auto& kv : st.terms) csv << "," << fmt::format("{:.8g}", kv.second);
       csv << "," << fmt::format("{:.6g}", st.grad_norm) << ","
@@ -386,13 +440,18 @@ TrainResult Trainer::run(const StepCallback& cb) {
           << fmt::format("{:.4g}", st.samples_per_s) << "," << fmt::format("{:.3f}", st.elapsed_s) << "\n";
       csv.flush();
     }
-    if (stop_requested()) {  // a resumable checkpoint of this step, not "final"
+    // Stop votes; with several ranks any rank's vote stops them all at this same step.
+    std::vector<double> stop = {stop_requested() ? 1.0 : 0.0, 0.0,
+                                s.cfg.time_limit_s > 0 && st.elapsed_s >= s.cfg.time_limit_s ? 1.0 : 0.0};
+    if (stop[0] == 0 && cb && !cb(st)) stop[1] = 1;
+    stop = s.group->all_reduce_sum(stop);
+    if (stop[0] > 0) {  // a resumable checkpoint of this step, not "final"
       res.interrupted = true;
       res.final_checkpoint = st.checkpoint;
       break;
     }
-    if (cb && !cb(st)) break;
-    if (s.cfg.time_limit_s > 0 && st.elapsed_s >= s.cfg.time_limit_s) {
+    if (stop[1] > 0) break;
+    if (stop[2] > 0) {
       res.stopped_by_time_limit = true;
       break;
     }

@@ -16,9 +16,11 @@
 // (kMetaTextVocab, set by the caller with set_checkpoint_meta) and its normalisation statistics
 // (kMetaNormalizer: {"mean": [262], "std": [262]}), so lf generate needs no file besides it.
 //
-// Determinism: every step draws its batch, timesteps, noise and text dropout from a generator
-// seeded with (seed, step), and seeds torch's global generator with the same value (dropout), so
-// a resumed run takes exactly the steps an uninterrupted one would (on the same device).
+// Determinism: every step draws its batch, timesteps and text dropout from a generator seeded
+// with (seed, step), each item's crop and noise from one seeded with (seed, step, item), and seeds
+// torch's global generator with the step's value (dropout), so a resumed run takes exactly the
+// steps an uninterrupted one would (on the same device), and R data-parallel ranks draw exactly
+// the samples one process does (dropout masks aside: each rank draws its own).
 #pragma once
 
 #include <torch/torch.h>
@@ -39,6 +41,10 @@
 #include "lf/motion/normalizer.h"
 #include "lf/train/clip_data.h"
 #include "lf/train/losses.h"
+
+namespace lf::dist {
+class Group;
+}
 
 namespace lf::train {
 
@@ -93,6 +99,7 @@ struct TrainConfig : lf::Config {
   std::string vocab = "../shared/data/clip/bpe_simple_vocab_16e6.txt.gz";  ///< CLIP BPE file (read by the caller)
   std::string tokenizer = "clip";        ///< clip (BPE `vocab`) | words (vocabulary of the captions, embedded with the stats)
   bool overfit_batch = false;            ///< debugging: every step reuses step 1's batch, t and noise
+  double grad_bucket_mb = 25;            ///< data parallel: gradients are all-reduced in buckets of this size
 
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
@@ -142,7 +149,9 @@ class Trainer {
  public:
   /// Builds data, model (init_checkpoint / resume loaded strictly), optimiser, statistics.
   /// lf::Error for unusable settings or files.
-  Trainer(TrainConfig cfg, TokenizeFn tokenize);
+  /// With `group` (lf/dist/group.h) of several ranks, data parallel: each rank takes its shard of
+  /// every batch, gradients are summed in buckets, and only rank 0 writes files (docs/distributed.md).
+  Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Group> group = nullptr);
   ~Trainer();
 
   /// One optimisation step (the next one); does not checkpoint or validate.

@@ -10,7 +10,9 @@
 #include <fstream>
 
 #include "lf/core/error.h"
+#include "lf/dist/group.h"
 #include "lf/experiment/evaluate.h"
+#include "lf/io/json.h"
 #include "lf/io/npy.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/preprocess.h"
@@ -132,6 +134,41 @@ TEST(Evaluate, ProtocolEndToEndWithCacheAndErrors) {
   }
   EXPECT_FALSE(fs::exists(dir.file("never")));
 }
+
+#ifdef LF_CLI_PATH
+// issue 18: lf eval over two Gloo processes on loopback (scripts/launch.sh) splits the items
+// (each rank generates and caches its own) and writes the same tables as one process.
+TEST(Evaluate, TwoGlooProcessesWriteTheOneProcessTables) {
+  if (!dist::backend_available("gloo")) GTEST_SKIP() << "this libtorch build has no c10d Gloo";
+  test::TempDir dir;
+  const std::string root = dir.file("interhuman"), one = dir.file("one"), two = dir.file("two");
+  build_dataset(root);
+  auto cfg = tiny_config(root);
+  cfg.protocol.methods = {"ground_truth", "guided"};
+  const auto res = run_evaluation(cfg, one);
+  io::save_config(dir.file("eval.yaml"), cfg);
+  const std::string cmd = "bash " + test::source_path("scripts/launch.sh") + " 2 " + LF_CLI_PATH + " eval --config " +
+                          dir.file("eval.yaml") + " --out " + two + " 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto j = io::read_json(two + "/results.json");
+  EXPECT_EQ(j.at("generated").as_int(), res.generated);
+  int compared = 0;
+  for (const auto& [method, metrics] : res.values)
+    for (const auto& [name, values] : metrics) {
+      if (name == "sample_s") continue;  // a time, not a result
+      const auto& got = j.at("values").at(method).at(name).as_array();
+      ASSERT_EQ(got.size(), values.size()) << method << " " << name;
+      for (size_t r = 0; r < values.size(); ++r, ++compared)
+        EXPECT_NEAR(got[r].as_number(), values[r], 1e-5 * std::max(1.0, std::abs(values[r])))
+            << method << " " << name << " replication " << r;
+    }
+  EXPECT_GE(compared, 2 * 2 * 15);
+  // Each rank cached its own half of the items.
+  int cached = 0;
+  for (const auto& e : fs::directory_iterator(two + "/cache/guided/r0")) cached += e.path().extension() == ".npy";
+  EXPECT_EQ(cached, kItems);
+}
+#endif
 
 }  // namespace
 }  // namespace lf::experiment
