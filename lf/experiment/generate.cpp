@@ -150,6 +150,9 @@ guidance::Constraints GenerationSession::read_constraints(int64_t length) const 
   if (!cfg_.plan.empty()) c = guidance::read_plan(cfg_.plan, cfg_.plan_index).constraints;
   for (size_t i = 0; i < cfg_.zones.size(); ++i)
     c.zones.push_back(guidance::parse_zone(cfg_.zones[i], fmt::format("zones[{}]", i)));
+  // Zones a trajectory file names ("# zone: ..." lines, JSON "zones"), in the same frame.
+  for (const auto& target : read_targets(length))
+    for (const auto& z : target.trajectory.zones) c.zones.push_back(guidance::parse_zone(z, "trajectory zone"));
   guidance::check_constraints(c, length, cfg_.plan.empty() ? "zones" : cfg_.plan);
   return c;
 }

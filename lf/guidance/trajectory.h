@@ -31,6 +31,9 @@ constexpr double kStretchNoteFraction = 0.02;
 struct Trajectory {
   torch::Tensor points;  ///< (T, 3) float32 metres, finite (unconstrained entries hold a filler value)
   torch::Tensor mask;    ///< (T, 3) bool: which coordinates of which frames are constrained
+  /// Keep-out zones the file names, in the same frame ("circle X Z R" / "polygon X1 Z1 ..."; CSV
+  /// comment lines "# zone: ...", JSON "zones"), each already checked by guidance::parse_zone.
+  std::vector<std::string> zones;
 
   int64_t frames() const { return points.defined() ? points.size(0) : 0; }
   /// (T) bool: frames with at least one constrained coordinate.

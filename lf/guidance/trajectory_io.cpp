@@ -11,6 +11,7 @@
 
 #include "lf/core/error.h"
 #include "lf/core/strings.h"
+#include "lf/guidance/constraints.h"
 #include "lf/guidance/trajectory.h"
 #include "lf/guidance/trajectory_detail.h"
 #include "lf/io/atomic_file.h"
@@ -22,7 +23,8 @@ namespace lf::guidance {
 namespace {
 
 const char* const kCsvColumns = "frame, t (or time), x, y, z, mask, mask_x, mask_y, mask_z";
-const char* const kJsonKeys = "type, fps, points, times, speed, mask";
+const char* const kJsonKeys = "type, fps, points, times, speed, mask, zones";
+const char* const kZonePrefix = "zone:";  // CSV comment lines "# zone: circle X Z R"
 
 torch::Tensor to_tensor(const std::vector<std::vector<double>>& rows, int64_t width) {
   auto t = torch::empty({static_cast<int64_t>(rows.size()), width}, torch::kFloat64);
@@ -41,6 +43,45 @@ void note_stretch(const std::string& path, int64_t rows, int64_t frames, std::ve
   notes->push_back(fmt::format("{}: {} rows stretched to {} frames, so the path's speeds are scaled by {:.2f} (give "
                                "one row per frame, a 'frame' column or timed waypoints to keep them)",
                                path, rows, frames, scale));
+}
+
+// ---- zones ------------------------------------------------------------------------------------
+
+/// The "# zone: circle X Z R" comment lines of a CSV file, each checked (error: file:line).
+std::vector<std::string> csv_zones(const std::string& path) {
+  const std::string text = lf::io::read_file(path);
+  std::vector<std::string> zones;
+  size_t start = 0;
+  for (int no = 1; start <= text.size(); ++no) {
+    size_t nl = text.find('\n', start);
+    if (nl == std::string::npos) nl = text.size();
+    const std::string line = trim(text.substr(start, nl - start));
+    start = nl + 1;
+    if (line.empty() || line[0] != '#') continue;
+    const std::string body = trim(line.substr(1));
+    std::string head = body.substr(0, std::string(kZonePrefix).size());
+    std::transform(head.begin(), head.end(), head.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (head != kZonePrefix) continue;  // any other comment
+    zones.push_back(trim(body.substr(head.size())));
+    parse_zone(zones.back(), fmt::format("{}:{}: zone", path, no));
+  }
+  return zones;
+}
+
+/// A JSON file's "zones": an array of one-line zones, each checked (error: the file and index).
+std::vector<std::string> json_zones(const std::string& path) {
+  const lf::io::Json root = lf::io::read_json(path);
+  std::vector<std::string> zones;
+  if (!root.is_object() || !root.contains("zones")) return zones;
+  const auto& z = root.at("zones");
+  LF_CHECK(z.is_array(), "{}: \"zones\" must be an array of strings like \"circle X Z R\", got {}", path, z.dump(-1));
+  for (size_t i = 0; i < z.size(); ++i) {
+    const auto what = fmt::format("{}: \"zones\"[{}]", path, i);
+    LF_CHECK(z[i].is_string(), "{}: expected a string like \"circle X Z R\", got {}", what, z[i].dump(-1));
+    zones.push_back(z[i].as_string());
+    parse_zone(zones.back(), what);
+  }
+  return zones;
 }
 
 // ---- CSV --------------------------------------------------------------------------------------
@@ -215,7 +256,7 @@ Trajectory read_json_file(const std::string& path, int64_t frames, double fps, s
   for (const auto& kv : root.as_object()) {
     const std::string& k = kv.first;
     LF_CHECK(k == "type" || k == "fps" || k == "points" || k == "times" || k == "speed" ||
-                 k == "mask",
+                 k == "mask" || k == "zones",
              "{}: unknown key \"{}\" (expected some of: {})", path, k, kJsonKeys);
   }
   LF_CHECK(root.contains("type") && root.at("type").is_string(),
@@ -329,6 +370,7 @@ Trajectory read_trajectory(const std::string& path, int64_t frames, double fps, 
                    : ext == "json" ? read_json_file(path, frames, fps, notes)
                                    : read_npy_file(path, frames, person, notes);
     check_target(t, frames, fps, path);
+    t.zones = ext == "csv" ? csv_zones(path) : ext == "json" ? json_zones(path) : std::vector<std::string>{};
     return t;
   } catch (const lf::Error& e) {
     const std::string what = e.what();

@@ -63,6 +63,30 @@ TEST(Cli, APlanAndAZoneAreMetOnTheTinyModelAndNotWithoutTheTerm) {
   EXPECT_NE(zone.out.find("zones[0]: \"circle 0 0\": expected \"circle X Z R\""), std::string::npos) << zone.out;
 }
 
+// A zone written into the trajectory file ("# zone: ...") is the same constraint as --zones: the
+// same motion bit for bit, and fewer of the follower's frames inside than without the term.
+TEST(Cli, AZoneInTheTrajectoryFileActsLikeTheZonesFlag) {
+  lf::test::TempDir tmp;
+  const std::string zone = "circle -4.5 -3 2", plain = tmp.file("plain.csv"), with_zone = tmp.file("with_zone.csv");
+  std::ofstream(plain) << "x,z\n0,0\n0.3,0\n";
+  std::ofstream(with_zone) << "# zone: " << zone << "\nx,z\n0,0\n0.3,0\n";
+  RunResult file = run(tiny_generate("--trajectory " + with_zone, tmp.file("file")));
+  ASSERT_EQ(file.code, 0) << file.out;
+  RunResult flag = run(tiny_generate("--trajectory " + plain + " --zones '" + zone + "'", tmp.file("flag")));
+  ASSERT_EQ(flag.code, 0) << flag.out;
+  RunResult off = run(tiny_generate("--trajectory " + with_zone + " --set guidance.constraints.enabled=false",
+                                    tmp.file("off")));
+  ASSERT_EQ(off.code, 0) << off.out;
+  EXPECT_EQ(file_bytes(tmp.file("file/joints.npy")), file_bytes(tmp.file("flag/joints.npy")));
+  auto inside = [&](const std::string& dir) {
+    const auto report = lf::io::read_json(dir + "/report.json");
+    const auto& f = report.at("metrics").at("constraints").at("zones").at("frames_inside");
+    return f[0].as_number() + f[1].as_number();
+  };
+  EXPECT_GE(inside(tmp.file("off")), 20);  // the tiny model's person 2 wanders through it
+  EXPECT_LE(inside(tmp.file("file")), 0.6 * inside(tmp.file("off")));
+}
+
 TEST(Cli, FollowersShareOneLeaderAndTheGroupIsWrittenExportedAndRendered) {
   lf::test::TempDir tmp;
   const std::string circle = " --set length=30 --trajectory " + source_path("configs/trajectories/circle_r1.csv");

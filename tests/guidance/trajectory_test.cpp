@@ -332,6 +332,10 @@ TEST(TrajectoryFiles, EveryBadFileIsOneClearError) {
       // Wrong units: 2 m in centimetres is 200 m; over 60 frames that is 100 m/s.
       {"centimetres.csv", "x,z\n0,0\n100,0\n200,0\n", "the path moves 101.7 m/s between frames 0 and 1"},
       {"teleport.csv", "frame,x,z\n0,0,0\n10,5,0\n", "15.0 m/s between frames 0 and 10"},
+      {"zone.csv", "x,z\n0,0\n# zone: circle 1 2\n0.1,0\n", "zone.csv:3: zone: \"circle 1 2\": expected \"circle X Z R\""},
+      {"zones.json", R"({"type": "dense", "points": [[0,0],[0.1,0]], "zones": ["square 1"]})", "\"zones\"[0]"},
+      {"zones_type.json", R"({"type": "dense", "points": [[0,0],[0.1,0]], "zones": "circle 1 1 1"})",
+       "\"zones\" must be an array"},
   };
   for (const auto& c : cases) {
     write_text(dir.file(c.name), c.text);
@@ -346,6 +350,19 @@ TEST(TrajectoryFiles, EveryBadFileIsOneClearError) {
   lf::io::write_npy(dir.file("nan.npy"), nan);
   expect_file_error(dir.file("nan.npy"), "row 2 column 1 is nan");
   expect_file_error(dir.file("missing.csv"), "missing.csv");
+}
+
+TEST(TrajectoryFiles, ZonesComeWithThePathFromCsvCommentsAndJson) {
+  TempDir dir;
+  write_text(dir.file("z.csv"), "# a path round an obstacle\nx,z\n0,0\n# Zone: circle 1.5 2 0.4\n0.1,0.1\n"
+                                "#zone:polygon 3 3 4 3 4 4\n");
+  const auto t = lf::guidance::read_trajectory(dir.file("z.csv"), 30);
+  EXPECT_EQ(t.frames(), 30);
+  EXPECT_EQ(t.zones, (std::vector<std::string>{"circle 1.5 2 0.4", "polygon 3 3 4 3 4 4"}));
+  write_text(dir.file("z.json"), R"({"type": "polyline", "speed": 1, "points": [[0,0],[2,0]], "zones": ["circle 1 1 0.5"]})");
+  EXPECT_EQ(lf::guidance::read_trajectory(dir.file("z.json")).zones, std::vector<std::string>{"circle 1 1 0.5"});
+  write_text(dir.file("none.csv"), "x,z\n0,0\n0.1,0\n");
+  EXPECT_TRUE(lf::guidance::read_trajectory(dir.file("none.csv")).zones.empty());
 }
 
 TEST(TrajectoryFiles, APathStretchedInTimeIsNotedAndOneRowPerFrameIsNot) {
