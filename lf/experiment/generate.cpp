@@ -66,11 +66,17 @@ void LongTakeConfig::visit_fields(FieldVisitor& v) {
   v.field("overlap", overlap, {"frames each window shares with the previous one", Range{0, 4999}});
   v.field("inpaint", inpaint, {"condition each window's overlap on the previous window (false: independent windows, "
                                "joined end to start)"});
+  v.field("ramp_exponent", ramp_exponent, {"inpainting weight per step over the overlap: 1 - (1 - r)^(1/e) for the "
+                                           "linear ramp r from 1 to 1/overlap; the weight compounds over the sampling "
+                                           "steps, and e > 1 keeps the known frames from holding the whole overlap "
+                                           "(1 = r; 0 = auto: max(1, steps / 25), e.g. 2 for DDIM-50)", Range{0, 100}});
 }
 
 void LongTakeConfig::validate() const {
   LF_CHECK(overlap < window, "long_take.overlap: got {}, expected fewer than long_take.window = {} frames", overlap,
            window);
+  LF_CHECK(ramp_exponent == 0 || ramp_exponent >= 1,
+           "long_take.ramp_exponent: got {}, expected 0 (auto) or a number >= 1", ramp_exponent);
 }
 
 void GenerateConfig::validate() const {

@@ -43,6 +43,7 @@ struct LongTakeConfig : Config {
   int64_t window = 300;   ///< frames per window; a longer `length` is generated window by window
   int64_t overlap = 30;   ///< frames each window shares with the previous one (inpainted from it)
   bool inpaint = true;    ///< false: windows generated independently and joined where the last one ends
+  double ramp_exponent = 0;  ///< per-step overlap weight 1 - (1 - r)^(1/e) of the linear ramp r; 0 = auto: max(1, steps / 25)
   void visit_fields(FieldVisitor& v) override;
   void validate() const override;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
 #include <fmt/format.h>
@@ -91,16 +92,22 @@ WindowFrame identity_frame(int64_t n) {
   return {torch::zeros({n}, torch::kFloat64), torch::zeros({n}, torch::kFloat64), torch::zeros({n}, torch::kFloat64)};
 }
 
-/// The overlap's weight of the known frames: 1 at its first frame down to 1/O at its last, (1, O, 1)
-/// like x (B, T, F): the network's own prediction takes over across the overlap.
-torch::Tensor ramp(int64_t O, const torch::Tensor& like) {
-  return (1.0 - torch::arange(O, like.options()) / static_cast<double>(O)).view({1, O, 1});
+constexpr double kRampStepsPerUnit = 25;  // long_take.ramp_exponent auto: max(1, steps / 25)
+
+/// The overlap's weight of the known frames per step, (1, O, 1) like x (B, T, F): 1 at its first
+/// frame, 1 - (1 - r)^(1/e) for the linear ramp r down to 1/O at its last. Compounded over e steps
+/// (as the network copies x_t at low noise) that is the linear ramp itself.
+torch::Tensor ramp(int64_t O, double exponent, const torch::Tensor& like) {
+  auto r = 1.0 - torch::arange(O, like.options()) / static_cast<double>(O);  // (O) linear 1 -> 1/O
+  auto w = exponent == 1.0 ? r : 1.0 - (1.0 - r).pow(1.0 / exponent);
+  return w.view({1, O, 1});
 }
 
 }  // namespace
 
-OverlapInpaint::OverlapInpaint(torch::Tensor known, motion::Normalizer normalizer, uint64_t seed)
-    : known_(std::move(known)), norm_(std::move(normalizer)), gen_(make_generator(seed)) {
+OverlapInpaint::OverlapInpaint(torch::Tensor known, motion::Normalizer normalizer, uint64_t seed,
+                               double ramp_exponent)
+    : known_(std::move(known)), norm_(std::move(normalizer)), gen_(make_generator(seed)), exponent_(ramp_exponent) {
   LF_CHECK(known_.dim() == 3 && known_.size(2) == kPersons * kFeatDim, "long take: known overlap: got {}, expected (N, O, 524)",
            detail::shape_str(known_.sizes().vec()));
 }
@@ -109,7 +116,7 @@ void OverlapInpaint::before_model(diffusion::StepState& s) {
   const int64_t O = known_.size(1);
   if (known_.device() != s.x_t.device()) known_ = known_.to(s.x_t.device());
   auto noise = lf::randn(known_.sizes(), gen_).to(s.x_t.device());
-  auto w = ramp(O, s.x_t);  // (1, O, 1)
+  auto w = ramp(O, exponent_, s.x_t);  // (1, O, 1)
   s.x_t = s.x_t.clone();
   auto part = s.x_t.slice(1, 0, O);
   part.copy_(w * (known_ * std::sqrt(s.alpha_bar) + noise * std::sqrt(1.0 - s.alpha_bar)) + (1 - w) * part);
@@ -128,7 +135,7 @@ void OverlapInpaint::after_model(diffusion::StepState& s) {
   motion::positions(delta).copy_(gap.unsqueeze(-2).expand_as(motion::positions(delta)));
   auto dx0 = (delta / norm.std()).view({B, T, kPersons * kFeatDim});          // (B, T, 524) normalised
   auto x0 = s.x0 + dx0;
-  auto w = ramp(O, x0);
+  auto w = ramp(O, exponent_, x0);
   x0.slice(1, 0, O).copy_(w * known_ + (1 - w) * x0.slice(1, 0, O));
   s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);
   s.x0 = x0;
@@ -176,6 +183,10 @@ GenerateResult generate_long_take(GenerationSession& session, const std::string&
   const auto& norm = session.normalizer();
   const int64_t steps = static_cast<int64_t>(diffusion::sampling_schedule(cfg.diffusion).timestep_map.size());
   const int64_t total = steps * static_cast<int64_t>(windows.size()) * N;
+  // The hand-over compounds over the steps (docs/guidance.md "Long takes"): measured best at
+  // e = 1 for DDIM-10 and e = 2 for DDIM-50 on the built-in model.
+  const double exponent = cfg.long_take.ramp_exponent > 0 ? cfg.long_take.ramp_exponent
+                                                          : std::max(1.0, static_cast<double>(steps) / kRampStepsPerUnit);
   GenerateResult r;
   r.targets = targets;
   auto world = torch::zeros({N, L, kPersons, kFeatDim});  // (N, L, 2, 262) denormalised, world frame
@@ -194,7 +205,8 @@ GenerateResult generate_long_take(GenerationSession& session, const std::string&
       std::unique_ptr<OverlapInpaint> inpaint;
       if (i > 0 && cfg.long_take.inpaint && O > 0) {
         auto known = norm.normalize(to_window(mine.slice(1, s, s + O), wf)).view({1, O, kPersons * kFeatDim});
-        inpaint = std::make_unique<OverlapInpaint>(known, norm, static_cast<uint64_t>(cfg.seed) + 7919 * (i + 1) + k);
+        inpaint = std::make_unique<OverlapInpaint>(known, norm, static_cast<uint64_t>(cfg.seed) + 7919 * (i + 1) + k,
+                                                   exponent);
         extras.hooks.push_back(inpaint.get());
       }
       auto x_T = lf::randn({1, len, kPersons * kFeatDim}, gen);

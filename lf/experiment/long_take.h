@@ -32,7 +32,11 @@ namespace lf::experiment {
 /// (sqrt(abar) times it, as the Pace Controller's carry_edit).
 class OverlapInpaint : public diffusion::StepHook {
  public:
-  OverlapInpaint(torch::Tensor known, motion::Normalizer normalizer, uint64_t seed);
+  /// ramp_exponent e: the overlap's weight at each step is 1 - (1 - r)^(1/e) of the linear ramp r
+  /// (1 at the first overlap frame to 1/O at the last). Applied at every step, the weight compounds
+  /// (the network copies x_t at low noise), so with e = 1 the known frames hold nearly the whole
+  /// overlap and the take jumps at its end; e = 2 spreads the hand-over (docs/guidance.md).
+  OverlapInpaint(torch::Tensor known, motion::Normalizer normalizer, uint64_t seed, double ramp_exponent = 2);
   void before_model(diffusion::StepState& s) override;
   void after_model(diffusion::StepState& s) override;
 
@@ -40,6 +44,7 @@ class OverlapInpaint : public diffusion::StepHook {
   torch::Tensor known_;
   motion::Normalizer norm_;
   torch::Generator gen_;
+  double exponent_;
 };
 
 /// A yaw-and-origin frame per sample: world -> window maps p to R(-yaw) (p - origin) in xz.

@@ -58,6 +58,32 @@ TEST(LongTake, TheInpaintingHookPinsTheOverlapAndMovesTheRestToIt) {
   EXPECT_NEAR(s.x_t[0][T - 1][0].item<double>(), 2.0 * 0.5, 1e-6);  // x_t carries sqrt(abar) of the edit
 }
 
+// The hand-over weight: e = 1 is the linear ramp 1 -> 1/O; with e = 2, two compounding steps (the
+// known frames blended into what the last step made of them) give exactly the linear ramp.
+TEST(LongTake, TheRampExponentSpreadsTheCompoundedHandOver) {
+  const int64_t O = 6, T = 8, F = 2 * kFeatDim;
+  auto known = torch::zeros({1, O, F});
+  motion::positions(known.view({1, O, 2, kFeatDim}).select(2, 1)).select(-2, 0).select(-1, 1).fill_(1.0);  // p2 root y = 1
+  const motion::Normalizer unit(torch::zeros({kFeatDim}), torch::ones({kFeatDim}));
+  auto weights = [&](double e, int applications) {  // known's share of p2's root height per overlap frame
+    OverlapInpaint hook(known, unit, 1, e);
+    diffusion::StepState s;
+    s.alpha_bar = 0.25;
+    s.x_t = torch::zeros({1, T, F});
+    s.x0 = torch::zeros({1, T, F});
+    for (int k = 0; k < applications; ++k) hook.after_model(s);  // the model returning x0 unchanged
+    return s.x0[0].slice(0, 0, O).select(-1, kFeatDim + 1).clone();  // (O,)
+  };
+  auto linear = 1.0 - torch::arange(O, torch::kFloat32) / static_cast<double>(O);
+  EXPECT_TRUE(torch::allclose(weights(1, 1), linear, 1e-6, 1e-6));
+  auto once = weights(2, 1);
+  EXPECT_NEAR(once[O - 1].item<double>(), 1 - std::sqrt(1 - 1.0 / O), 1e-6);
+  EXPECT_LT(once[O - 1].item<double>(), linear[O - 1].item<double>());
+  EXPECT_TRUE(torch::allclose(weights(2, 2), linear, 1e-5, 1e-6));
+  // With e = 1 the same two steps leave the known frames 1 - (1 - r)^2 of the overlap: more than r.
+  EXPECT_GT(weights(1, 2)[O - 1].item<double>(), linear[O - 1].item<double>() + 0.1);
+}
+
 TEST(LongTake, FrameJumpsFindTheJump) {
   auto j = torch::zeros({1, 2, 12, 22, 3});
   j.select(2, 7).select(-1, 0).fill_(0.5);  // every joint jumps 0.5 m at frame 7 and back at 8
