@@ -1,4 +1,5 @@
 // lf render — a generation folder or a joints .npy clip -> MP4 video + PNG contact sheet.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -7,7 +8,9 @@
 #include "lf/core/error.h"
 #include "lf/data/bvh_export.h"
 #include "lf/motion/capsule.h"
+#include "lf/guidance/constraints.h"
 #include "lf/guidance/trajectory.h"
+#include "lf/io/json.h"
 #include "lf/io/yaml_config.h"
 #include "lf/render/plot.h"
 #include "lf/render/skeleton_video.h"
@@ -76,12 +79,29 @@ int cmd_render(int argc, char** argv) {
       }
     }
   }
+  // Keep-out zones: those the generation used (report.json), and those of the trajectory file.
+  std::vector<std::string> zones;
+  if (!src.folder.empty()) {
+    fs::path rep = fs::path(src.folder) / "report.json";
+    if (!fs::exists(rep)) rep = fs::path(src.folder).parent_path() / "report.json";  // a sample_<k> folder
+    if (fs::exists(rep)) {
+      const auto report = io::read_json(rep.string());
+      if (report.contains("metrics") && report.at("metrics").contains("constraints") &&
+          report.at("metrics").at("constraints").contains("zones") &&
+          report.at("metrics").at("constraints").at("zones").contains("shapes"))
+        for (const auto& z : report.at("metrics").at("constraints").at("zones").at("shapes").as_array())
+          zones.push_back(z.as_string());
+    }
+  }
   if (!traj.empty()) {
     auto tr = guidance::read_trajectory(traj, T, guidance::kDefaultFps, std::max<int64_t>(in.leader, 0));
     in.target = tr.points;      // (T, 3)
     in.target_mask = tr.mask;   // (T, 3)
     if (in.leader < 0) in.leader = 0;
+    for (const auto& z : tr.zones)
+      if (std::find(zones.begin(), zones.end(), z) == zones.end()) zones.push_back(z);
   }
+  for (const auto& z : zones) in.zones.push_back(guidance::zone_outline(guidance::parse_zone(z, "lf render: zone")));
   int64_t colliding = 0;
   if (P == 2 && !a.has("no-collisions")) {
     auto pen = motion::penetration(src.joints[0].to(torch::kFloat64), src.joints[1].to(torch::kFloat64),

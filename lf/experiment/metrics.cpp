@@ -211,6 +211,9 @@ io::Json constraint_metrics(const torch::Tensor& joints, const guidance::Constra
     for (int64_t p = 0; p < 2; ++p)
       frames.push_back(in.select(1, p).sum(-1).to(torch::kFloat64).mean().item<double>());
     auto d = depth.masked_select(in);
+    std::vector<std::string> shapes;  // what the zones were, so that lf render can draw them
+    for (const auto& zone : constraints.zones) shapes.push_back(guidance::format_zone(zone));
+    z.set("shapes", io::Json::array_of(shapes));
     z.set("frames_inside", frames);
     z.set("max_depth_m", d.numel() ? d.max().item<double>() : 0.0);
     z.set("mean_depth_m", d.numel() ? d.mean().item<double>() : 0.0);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lf/core/constants.h"
 #include "lf/core/error.h"
 #include "lf/guidance/constraints.h"
 #include "lf/io/json.h"
@@ -72,6 +73,22 @@ Zone parse_zone(const std::string& text, const std::string& what) {
     LF_CHECK(false, "{}: \"{}\": expected \"circle X Z R\" or \"polygon X1 Z1 X2 Z2 X3 Z3 ...\"", what, text);
   }
   return z;
+}
+
+std::string format_zone(const Zone& z) {
+  std::string s = z.circle ? fmt::format("circle {:.10g} {:.10g} {:.10g}", z.cx, z.cz, z.radius) : "polygon";
+  for (const auto& v : z.vertices) s += fmt::format(" {:.10g} {:.10g}", v[0], v[1]);
+  return s;
+}
+
+std::vector<std::array<double, 2>> zone_outline(const Zone& z, int segments) {
+  if (!z.circle) return z.vertices;
+  std::vector<std::array<double, 2>> out;
+  for (int k = 0; k < segments; ++k) {
+    const double a = 2 * kPi * k / segments;
+    out.push_back({z.cx + z.radius * std::cos(a), z.cz + z.radius * std::sin(a)});
+  }
+  return out;
 }
 
 void check_constraints(const Constraints& c, int64_t frames, const std::string& what) {

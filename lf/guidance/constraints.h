@@ -61,6 +61,11 @@ PlanFile read_plan(const std::string& path, int64_t index = 0);
 /// `what` names the input in the error.
 Zone parse_zone(const std::string& text, const std::string& what);
 
+/// The one-line form parse_zone reads back ("circle X Z R" / "polygon X1 Z1 ..."; numbers to 1e-9 m).
+std::string format_zone(const Zone& z);
+/// A zone's outline on the floor: a polygon's corners, or `segments` points round a circle; (x, z) metres.
+std::vector<std::array<double, 2>> zone_outline(const Zone& z, int segments = 48);
+
 /// Joints in [0, 22), 0 <= start <= end, dist_m >= 0 and finite, start < frames; zones with r > 0 and
 /// polygons of >= 3 distinct corners. One lf::Error starting with `what` otherwise.
 void check_constraints(const Constraints& c, int64_t frames, const std::string& what);

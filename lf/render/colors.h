@@ -21,5 +21,6 @@ constexpr int64_t kMaxPersons = 10;
 constexpr Rgb kCollisionColor{255, 0, 0};
 /// Target trajectory in the top-down inset (green).
 constexpr Rgb kTargetColor{44, 160, 44};
+constexpr Rgb kZoneColor{190, 0, 190};  ///< keep-out zones (magenta: no person and no other mark has it)
 
 }  // namespace lf::render

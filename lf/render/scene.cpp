@@ -72,6 +72,7 @@ Scene make_scene(const RenderInput& in, const RenderOptions& opt) {
     auto c = in.colliding.to(torch::kBool).to(torch::kUInt8).contiguous();
     s.colliding.assign(c.data_ptr<uint8_t>(), c.data_ptr<uint8_t>() + T);
   }
+  s.zones = in.zones;
 
   // Floor: the lowest joint of the clip.
   s.floor_y = std::numeric_limits<double>::infinity();
@@ -105,6 +106,8 @@ Scene make_scene(const RenderInput& in, const RenderOptions& opt) {
     for (int64_t t = 0; t < T; ++t) add(s.joint(p, t, 0)[0], s.joint(p, t, 0)[2]);
   for (size_t t = 0; t < s.target.size(); ++t)
     if (s.target_on[t]) add(s.target[t][0], s.target[t][2]);
+  for (const auto& z : s.zones)
+    for (const auto& q : z) add(q[0], q[1]);
   const double span = std::max({x1 - x0, z1 - z0, kMinInsetSpan});
   s.inset_cx = (x0 + x1) / 2, s.inset_cz = (z0 + z1) / 2;
   s.inset_scale = static_cast<double>(opt.inset_px) * (1 - 2 * kInsetPadFraction) / span;
@@ -181,6 +184,16 @@ void draw_grid(cv::Mat& img, const Scene& s, const Camera& cam, int64_t t) {
   }
 }
 
+/// Keep-out zones as closed outlines on the floor of the 3D view.
+void draw_ground_zones(cv::Mat& img, const Scene& s, const Camera& cam) {
+  for (const auto& z : s.zones)
+    for (size_t k = 0; k < z.size(); ++k) {
+      const auto& a = z[k];
+      const auto& b = z[(k + 1) % z.size()];
+      line3(img, cam, {a[0], s.floor_y, a[1]}, {b[0], s.floor_y, b[1]}, bgr(kZoneColor), 2);
+    }
+}
+
 /// Target points and the leader's achieved root path on the ground of the 3D view.
 void draw_ground_paths(cv::Mat& img, const Scene& s, const Camera& cam, int64_t t) {
   const double y = s.floor_y;
@@ -226,6 +239,12 @@ void draw_inset(cv::Mat& img, const Scene& s, int64_t t) {
   };
   cv::Mat roi = img(box);
   const cv::Point off(x0 << kShift, y0 << kShift);
+  for (const auto& z : s.zones) {
+    std::vector<cv::Point> outline;
+    for (const auto& q : z) outline.push_back(map(q[0], q[1]) - off);
+    cv::fillPoly(roi, std::vector<std::vector<cv::Point>>{outline}, tint(kZoneColor, 0.8), cv::LINE_AA, kShift);
+    cv::polylines(roi, std::vector<std::vector<cv::Point>>{outline}, true, bgr(kZoneColor), 1, cv::LINE_AA, kShift);
+  }
   for (size_t k = 0; k < s.target.size(); ++k) {
     if (!s.target_on[k]) continue;
     if (k > 0 && s.target_on[k - 1])
@@ -293,6 +312,7 @@ void draw_frame(const Scene& s, int64_t t, cv::Mat& img) {
   img.setTo(kBackground);
   const Camera cam = camera(s, t);
   draw_grid(img, s, cam, t);
+  draw_ground_zones(img, s, cam);
   draw_ground_paths(img, s, cam, t);
   // Painter's order: the farther person first.
   std::vector<std::pair<double, int64_t>> order;

@@ -25,6 +25,7 @@ struct Scene {
   std::vector<Vec3> target;           ///< (T) target points (empty: none)
   std::vector<uint8_t> target_on;     ///< (T) constrained frames
   std::vector<uint8_t> colliding;     ///< (T) (empty: none flagged)
+  std::vector<std::vector<std::array<double, 2>>> zones;  ///< keep-out outlines, (x, z) metres
   int64_t leader = -1;
   std::string caption;
   std::vector<Vec3> focus;            ///< (T) smoothed camera look-at point

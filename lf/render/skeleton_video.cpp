@@ -76,6 +76,11 @@ void check_render_input(const RenderInput& in) {
     LF_CHECK(in.colliding.dim() == 1 && in.colliding.size(0) == T,
              "render: collision flags have shape {}, expected ({}) (one per frame)",
              lf::detail::shape_str(in.colliding.sizes().vec()), T);
+  for (size_t i = 0; i < in.zones.size(); ++i) {
+    LF_CHECK(in.zones[i].size() >= 3, "render: zone {} has {} outline points, expected at least 3", i, in.zones[i].size());
+    for (const auto& q : in.zones[i])
+      LF_CHECK(std::isfinite(q[0]) && std::isfinite(q[1]), "render: zone {} has a non-finite outline point", i);
+  }
 }
 
 #ifndef LF_HAVE_OPENCV

@@ -12,7 +12,9 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <array>
 #include <string>
+#include <vector>
 
 #include "lf/core/config.h"
 
@@ -24,6 +26,9 @@ struct RenderInput {
   torch::Tensor target_mask;  ///< optional (T, 3) or (T) bool: constrained frames of `target` (absent = all)
   int64_t leader = -1;        ///< person whose achieved root path is drawn in the inset; -1 = none
   torch::Tensor colliding;    ///< optional (T) bool: frames with detected interpenetration
+  /// optional keep-out zones: each a closed outline of >= 3 (x, z) floor points, metres (a circle as
+  /// a polygon), drawn on the floor and in the inset
+  std::vector<std::vector<std::array<double, 2>>> zones;
   std::string caption;        ///< drawn at the top (wrapped); usually the prompt
 };
 

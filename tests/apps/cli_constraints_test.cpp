@@ -85,6 +85,15 @@ TEST(Cli, AZoneInTheTrajectoryFileActsLikeTheZonesFlag) {
   };
   EXPECT_GE(inside(tmp.file("off")), 20);  // the tiny model's person 2 wanders through it
   EXPECT_LE(inside(tmp.file("file")), 0.6 * inside(tmp.file("off")));
+  // report.json says what the zones were, so that lf render draws them.
+  const auto shapes = lf::io::read_json(tmp.file("file/report.json")).at("metrics").at("constraints").at("zones").at("shapes");
+  ASSERT_EQ(shapes.size(), 1u);
+  EXPECT_EQ(shapes[0].as_string(), zone);
+#ifdef LF_HAVE_OPENCV
+  RunResult r = run("render " + tmp.file("file") + " --no-video --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(tmp.file("file/contact_sheet.png")));
+#endif
 }
 
 TEST(Cli, FollowersShareOneLeaderAndTheGroupIsWrittenExportedAndRendered) {

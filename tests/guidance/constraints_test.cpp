@@ -179,5 +179,19 @@ TEST(Constraints, PlanFilesReadInInterControlsFormAndEachBadOneIsOneError) {
   EXPECT_THROW(check_constraints(late, 100, "plan"), lf::Error);
 }
 
+TEST(Constraints, ZonesFormatBackToWhatParsesAndOutlineTheirBoundary) {
+  for (const char* text : {"circle 1.5 -2 0.25", "polygon 0 0 2 0 2 1.125"}) {
+    const Zone z = parse_zone(text, "zone");
+    EXPECT_EQ(format_zone(z), text);
+    const Zone again = parse_zone(format_zone(z), "zone");
+    EXPECT_EQ(again.circle, z.circle);
+    EXPECT_EQ(again.vertices, z.vertices);
+  }
+  const auto ring = zone_outline(parse_zone("circle 1 2 0.5", "zone"), 24);
+  ASSERT_EQ(ring.size(), 24u);
+  for (const auto& q : ring) EXPECT_NEAR(std::hypot(q[0] - 1, q[1] - 2), 0.5, 1e-12);
+  EXPECT_EQ(zone_outline(parse_zone("polygon 0 0 2 0 2 1", "zone")).size(), 3u);
+}
+
 }  // namespace
 }  // namespace lf::guidance

@@ -128,6 +128,30 @@ TEST(Render, FrameShowsBothPersonsAndHighlightsOnlyCollidingFrames) {
   EXPECT_THROW(render_frame(in, opt, 20), Error);
 }
 
+// Keep-out zones (issue 17): drawn only when given, as outlines on the floor and filled in the
+// inset; a zone with fewer than 3 outline points is an input error.
+TEST(Render, ZonesAreDrawnOnTheFloorAndInTheInset) {
+  SKIP_WITHOUT_OPENCV();
+  RenderInput in;
+  in.joints = walking_pair(20);
+  RenderOptions opt;
+  const auto plain = render_frame(in, opt, 0);
+  EXPECT_EQ(count_color(plain, kZoneColor, 0), 0);
+  std::vector<std::array<double, 2>> square = {{-0.3, 0.8}, {0.3, 0.8}, {0.3, 1.4}, {-0.3, 1.4}};  // ahead of the pair
+  in.zones = {square};
+  const auto zoned = render_frame(in, opt, 0);
+  EXPECT_GT(count_color(zoned, kZoneColor, 0), 30);
+  // The inset (top right) holds the filled zone: its fill tint is there and nowhere without zones.
+  auto inset = zoned.slice(0, 10, 10 + opt.inset_px).slice(1, opt.width - opt.inset_px - 10, opt.width - 10);
+  const auto mix = [](uint8_t v) { return static_cast<uint8_t>(v + (255.0 - v) * 0.8); };  // the fill tint
+  const Rgb tinted{mix(kZoneColor.r), mix(kZoneColor.g), mix(kZoneColor.b)};
+  EXPECT_GT(count_color(inset, tinted, 2), 50);
+  EXPECT_EQ(count_color(plain.slice(0, 10, 10 + opt.inset_px).slice(1, opt.width - opt.inset_px - 10, opt.width - 10),
+                        tinted, 2), 0);
+  in.zones = {{{0, 0}, {1, 1}}};
+  EXPECT_THROW(check_render_input(in), Error);
+}
+
 TEST(Render, VideoDecodesWithFrameCountSizeAndColours) {
   SKIP_WITHOUT_OPENCV();
 #ifdef LF_HAVE_OPENCV
