@@ -15,6 +15,13 @@ torch::Tensor move_noise(const torch::Tensor& host, torch::Device device) {
 
 }  // namespace
 
+uint64_t mix_seed(uint64_t a, uint64_t b) {
+  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E5Bull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 torch::Generator make_generator(uint64_t seed) {
   return at::detail::createCPUGenerator(seed);
 }

@@ -14,6 +14,10 @@ namespace lf {
 /// A CPU generator seeded with `seed`.
 torch::Generator make_generator(uint64_t seed);
 
+/// A seed derived from `a` and `b` (splitmix64 of their combination): the generator of item b of a
+/// run seeded with a, independent of which process or batch draws it.
+uint64_t mix_seed(uint64_t a, uint64_t b);
+
 /// Standard normal noise drawn on the CPU from `gen` (float32), then moved to `device`.
 torch::Tensor randn(torch::IntArrayRef shape, torch::Generator& gen,
                     torch::Device device = torch::kCPU);

@@ -84,13 +84,6 @@ namespace {
 
 using lf::motion::kPersons;
 
-uint64_t mix(uint64_t a, uint64_t b) {  // splitmix64 of a combined with b
-  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E5Bull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 struct Items {
   torch::Tensor motions;  // (N, L, 524) raw features, zero padded
   torch::Tensor lens;     // (N) int64
@@ -242,7 +235,7 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
   const auto [lo, hi] = dist::shard_range(n, group->rank(), group->size());  // the items this rank generates
   const int64_t F = 2 * motion::kFeatDim;
   for (int64_t r = 0; r < pc.replications; ++r) {
-    auto gen = make_generator(mix(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)));
+    auto gen = make_generator(mix_seed(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)));
     const Items gt = draw_items(ds, n, gen);     // the GT pass (FID reference)
     const Items base = draw_items(ds, n, gen);   // the items generated for (captions, lengths, paths)
     const auto gt_emb = embed(clip, tok, gt.motions, gt.lens, gt.texts, pc.batch_size, gen, false, *group, lo, hi).motion;
@@ -280,7 +273,7 @@ EvalResult run_evaluation(EvalConfig& cfg, const std::string& out_dir,
               throw Interrupted(fmt::format("lf eval: interrupted at {} item {} of {} (replication {}); run the same "
                                             "command again to resume (cached items are reused)",
                                             method, i + 1, n, r + 1));
-            const uint64_t s = mix(mix(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)),
+            const uint64_t s = mix_seed(mix_seed(static_cast<uint64_t>(pc.seed), static_cast<uint64_t>(r)),
                                    static_cast<uint64_t>(i));
             auto g = make_generator(s);
             auto x_T = lf::randn({reps, len, F}, g);

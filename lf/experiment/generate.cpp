@@ -151,13 +151,13 @@ std::vector<LeaderTarget> GenerationSession::read_targets(int64_t length, std::v
   return targets;
 }
 
-guidance::Constraints GenerationSession::read_constraints(int64_t length) const {
+guidance::Constraints GenerationSession::read_constraints(int64_t length, const std::vector<LeaderTarget>& targets) const {
   guidance::Constraints c;
   if (!cfg_.plan.empty()) c = guidance::read_plan(cfg_.plan, cfg_.plan_index).constraints;
   for (size_t i = 0; i < cfg_.zones.size(); ++i)
     c.zones.push_back(guidance::parse_zone(cfg_.zones[i], fmt::format("zones[{}]", i)));
   // Zones a trajectory file names ("# zone: ..." lines, JSON "zones"), in the same frame.
-  for (const auto& target : read_targets(length))
+  for (const auto& target : targets)
     for (const auto& z : target.trajectory.zones) c.zones.push_back(guidance::parse_zone(z, "trajectory zone"));
   guidance::check_constraints(c, length, cfg_.plan.empty() ? "zones" : cfg_.plan);
   return c;
@@ -292,7 +292,7 @@ GenerateResult generate(GenerateConfig& cfg, const ProgressFn& progress) {
   std::vector<std::string> read_notes;
   auto targets = session.read_targets(cfg.length, &read_notes);
   RunExtras extras;
-  extras.constraints = session.read_constraints(cfg.length);
+  extras.constraints = session.read_constraints(cfg.length, targets);
   GenerateResult r;
   if (cfg.length > cfg.long_take.window) {
     r = generate_long_take(session, cfg.text, targets, extras.constraints, progress);

@@ -119,8 +119,9 @@ class GenerationSession {
   /// The config's trajectory files resampled to `length` (empty: text only). `notes` (optional)
   /// receives what reading them found (a path stretched in time).
   std::vector<LeaderTarget> read_targets(int64_t length, std::vector<std::string>* notes = nullptr) const;
-  /// The config's plan and zones (empty: none), checked against `length`.
-  guidance::Constraints read_constraints(int64_t length) const;
+  /// The config's plan and zones, plus the zones `targets`' trajectory files name (read_targets),
+  /// checked against `length` (empty: none).
+  guidance::Constraints read_constraints(int64_t length, const std::vector<LeaderTarget>& targets) const;
   /// One batch: texts (N), x_T (N, T, 524) normalised initial noise, leader targets shared by all
   /// N (T rows each; empty = text only). `seed` seeds the sampler's noise (DDPM / eta > 0) and,
   /// as seed + 1, the guidance chain. Each target passes guidance::check_target (T rows, finite,

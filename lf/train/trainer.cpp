@@ -24,6 +24,7 @@
 #include "lf/io/yaml_config.h"
 #include "lf/motion/features.h"
 #include "lf/train/amp.h"
+#include "lf/train/step_draws.h"
 
 namespace fs = std::filesystem;
 
@@ -33,13 +34,6 @@ namespace {
 constexpr uint64_t kSeedStride = 1000003;  // step generators: seed * stride + step
 constexpr uint64_t kValSeedOffset = 777;   // the validation batch's generator
 constexpr uint64_t kRankDropoutStride = 7919;  // rank r's dropout generator: step seed + r * stride
-
-uint64_t mix(uint64_t a, uint64_t b) {  // splitmix64 of a combined with b: item b's generator of a step
-  uint64_t z = a * 0x9E3779B97F4A7C15ull + b + 0x632BE59BD9B4E5Bull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 constexpr const char* kFormat = "lf-train-checkpoint";
 
 double now_s() {
@@ -85,15 +79,8 @@ struct Trainer::State {
   std::vector<std::pair<std::string, io::Json>> extra_meta;  // set_checkpoint_meta
   torch::Tensor val_t, val_noise;
 
-  /// One step's random draws for this rank's shard of the batch: its items, timesteps, noise and
-  /// text-dropout draws. The whole batch's item indices, timesteps and dropout draws come from
-  /// the step's generator, each item's crop / order / noise from its own generator (step, item),
-  /// so a rank reads only its items and any number of ranks draws exactly what one process does.
-  /// A pure function of (seed, draw step), so workers may prepare it ahead.
-  struct Prepared {
-    data::InterHumanBatch batch;
-    torch::Tensor t, noise, keep_u;  // (b,), (b, L, 524), (b,) for this shard's b items
-  };
+  /// One step's random draws for this rank's shard of the batch (lf/train/step_draws.h).
+  using Prepared = StepDraws;
   std::deque<std::pair<int64_t, std::future<Prepared>>> ahead;  // (draw step, its batch) in step order
 
   uint64_t step_seed(int64_t draw_step) const {
@@ -102,22 +89,10 @@ struct Trainer::State {
   int64_t draw_step_of(int64_t step_index) const { return cfg.overfit_batch ? 0 : step_index; }
   Prepared prepare(int64_t draw_step) { return draw(cfg.batch_size, step_seed(draw_step), false); }
   Prepared draw(int64_t n, uint64_t seed, bool val) {
-    auto gen = make_generator(seed);
-    const int64_t size = clips ? clips->size() : (val ? ih_val : ih_train)->size();
-    std::vector<int64_t> idx;
-    for (int64_t i = 0; i < n; ++i) idx.push_back(randint(size, gen));
-    auto t = sample_timesteps(n, schedule.size(), gen);
-    auto u = lf::rand({n}, gen);
-    const auto [lo, hi] = dist::shard_range(n, group->rank(), group->size());
-    std::vector<data::InterHumanItem> items;
-    std::vector<torch::Tensor> noise;
-    for (int64_t i = lo; i < hi; ++i) {
-      auto g = make_generator(mix(seed, static_cast<uint64_t>(i)));
-      const auto k = idx[static_cast<size_t>(i)];
-      items.push_back(clips ? clips->get(k, g) : (val ? ih_val : ih_train)->get(k, g));
-      noise.push_back(lf::randn({items.back().motion1.size(0), 2 * motion::kFeatDim}, g));  // (L, 524)
-    }
-    return {data::collate(items), t.slice(0, lo, hi), torch::stack(noise), u.slice(0, lo, hi)};
+    const data::InterHumanDataset* ds = clips ? nullptr : (val ? ih_val : ih_train).get();
+    const ItemFn item = [&](int64_t k, torch::Generator& g) { return clips ? clips->get(k, g) : ds->get(k, g); };
+    return draw_step(n, clips ? clips->size() : ds->size(), schedule.size(), seed,
+                     dist::shard_range(n, group->rank(), group->size()), item);
   }
   /// The prepared draws of step `step_index`, keeping data_workers steps in flight.
   Prepared next(int64_t step_index) {
@@ -337,12 +312,14 @@ TrainStats Trainer::train_step() {
   TrainStats st;
   st.step = s.step;
   st.lr = lr;
+  const auto named = r.terms.named();
   std::vector<double> shares;  // this rank's share of each term; their sum is the whole batch's
-  for (const auto& kv : r.terms.named()) shares.push_back(kv.second.item<double>());
+  for (const auto& kv : named) shares.push_back(kv.second.item<double>());
   shares = s.group->all_reduce_sum(shares);
-  const auto names = r.terms.named();
-  for (size_t k = 0; k < names.size(); ++k) st.terms.emplace_back(names[k].first, shares[k]);
-  st.total = shares[12];  // "total" (LossTerms::named order)
+  for (size_t k = 0; k < named.size(); ++k) {
+    st.terms.emplace_back(named[k].first, shares[k]);
+    if (named[k].first == "total") st.total = shares[k];
+  }
   st.grad_norm = gnorm;
   st.samples_per_s = static_cast<double>(B) / std::max(now_s() - t0, 1e-9);
   return st;
