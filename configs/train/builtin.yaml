@@ -15,6 +15,10 @@ interhuman:
   max_length: 160
   mirror: true
   cache: true
+  # Time stretch (docs/training.md): the data's walks move at about 1.05 m/s (median of their 1 s
+  # windows; 90th percentile 1.41) and its runs at about 3 m/s; played 0.8-1.5 times as fast they
+  # cover the 1.3-1.7 m/s of walking paths with a quicker step instead of a slide.
+  speed: [0.8, 1.5]
 val_split: val
 model:
   num_layers: 4

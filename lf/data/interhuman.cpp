@@ -3,12 +3,14 @@
 #include "lf/data/interhuman.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
+#include "lf/data/bvh_to_smpl.h"
 #include "lf/io/npy.h"
 #include "lf/motion/features.h"
 #include "lf/motion/preprocess.h"
@@ -20,6 +22,8 @@ namespace {
 
 constexpr double kSwapProbability = 0.5;  ///< upstream: np.random.rand() > 0.5
 constexpr int64_t kMinProcessFrames = 2;  ///< process_person needs two frames (one velocity)
+constexpr double kMinSpeed = 0.25;        ///< time-stretch bounds (speed field)
+constexpr double kMaxSpeed = 4.0;
 
 /// Python str.replace(from, to): every non-overlapping occurrence, left to right.
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
@@ -81,6 +85,8 @@ void InterHumanConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("seed", seed, {"seed of the item generator", lf::Range{0, {}}});
   v.field("swap_before", swap_before, {"random person swap before canonicalisation (p=0.5)"});
   v.field("swap_after", swap_after, {"random person swap after canonicalisation (p=0.5)"});
+  v.field("speed", speed,
+          {"time-stretch range [lo, hi]: items play s times as fast, s log-uniform in it ([1, 1] = off)"});
 }
 
 void InterHumanConfig::validate() const {
@@ -89,6 +95,18 @@ void InterHumanConfig::validate() const {
            split);
   LF_CHECK(min_length >= kMinProcessFrames, "min_length: got {}, expected >= {}", min_length, kMinProcessFrames);
   LF_CHECK(max_length >= min_length, "max_length: got {}, expected >= min_length ({})", max_length, min_length);
+  std::string shown;
+  for (size_t i = 0; i < speed.size(); ++i) shown += fmt::format("{}{}", i ? ", " : "", speed[i]);
+  LF_CHECK(speed.size() == 2 && speed[0] >= kMinSpeed && speed[0] <= speed[1] && speed[1] <= kMaxSpeed,
+           "speed: got [{}], expected [lo, hi] with {} <= lo <= hi <= {}", shown, kMinSpeed, kMaxSpeed);
+}
+
+torch::Tensor time_stretch(const torch::Tensor& raw, double speed) {
+  LF_CHECK(raw.dim() == 2 && raw.size(0) >= 1, "time_stretch: expected a (T, C) motion, got {} dims", raw.dim());
+  LF_CHECK(speed > 0, "time_stretch: speed must be > 0, got {}", speed);
+  if (speed == 1.0) return raw;
+  // resample_frames: times k / dst within a clip recorded at src fps -> source frame k * speed.
+  return resample_frames(raw.to(torch::kFloat64), speed, 1.0).to(torch::kFloat32).contiguous();  // (T', C)
 }
 
 torch::Tensor load_interhuman_motion(const std::string& path) {
@@ -191,6 +209,17 @@ InterHumanItem InterHumanDataset::get(int64_t index, torch::Generator& gen) cons
   item.name = e.name;
   item.text = strip(e.texts[static_cast<size_t>(randint(static_cast<int64_t>(e.texts.size()), gen))]);
   auto m1 = raw_motion(index, 1), m2 = raw_motion(index, 2);  // (T, 192) each
+  const double lo = cfg_.speed[0], hi = cfg_.speed[1];
+  item.speed = lo == hi ? lo : std::exp(std::log(lo) + lf::rand({1}, gen).item<double>() * (std::log(hi) - std::log(lo)));
+  if (item.speed != 1.0) {
+    auto s1 = time_stretch(m1, item.speed), s2 = time_stretch(m2, item.speed);  // (T', 192)
+    if (s1.size(0) >= kMinProcessFrames) {
+      m1 = s1;
+      m2 = s2;
+    } else {
+      item.speed = 1.0;  // too short to stretch: kept as recorded
+    }
+  }
   const int64_t length = m1.size(0);
   if (length > cfg_.max_length) {
     item.crop_start = randint(length - cfg_.max_length, gen);  // random.choice(range(0, T - 300))

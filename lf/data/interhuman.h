@@ -38,6 +38,9 @@ struct InterHumanConfig : lf::Config {
   int64_t seed = 0;               ///< seed for make_generator() (the caller's item generator)
   bool swap_before = true;        ///< random person swap before canonicalisation (p = 0.5)
   bool swap_after = true;         ///< random person swap after canonicalisation (p = 0.5)
+  /// Time stretch [lo, hi]: the item is played s times as fast (linear interpolation of the raw
+  /// frames), s log-uniform in the range; {1, 1} = off, {s, s} = always s without a draw.
+  std::vector<double> speed = {1.0, 1.0};
 
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
@@ -68,7 +71,8 @@ struct InterHumanItem {
   torch::Tensor motion1;        ///< (max_length, 262) float32, zero padded
   torch::Tensor motion2;        ///< (max_length, 262) float32
   int64_t length = 0;           ///< valid frames (<= max_length - 1)
-  int64_t crop_start = 0;       ///< raw frame the crop began at
+  int64_t crop_start = 0;       ///< raw frame the crop began at (after the time stretch)
+  double speed = 1.0;           ///< time-stretch factor (1 = as recorded)
   bool swapped_before = false;  ///< persons exchanged before processing
   bool swapped_after = false;   ///< persons exchanged after canonicalisation
 };
@@ -115,6 +119,10 @@ class InterHumanDataset {
   std::vector<std::array<torch::Tensor, 2>> cached_;  ///< per entry when cfg.cache
   InterHumanStats stats_;
 };
+
+/// Time stretch of a (T, C) raw motion: frame k of the result is the linear interpolation of the
+/// input at time k * speed, for every k with k * speed <= T - 1. float32 in, float32 out.
+torch::Tensor time_stretch(const torch::Tensor& raw, double speed);
 
 /// Stacks items: motions = cat(motion1, motion2, -1), lengths, 1/0 mask; lf::Error on an empty
 /// list or items of different max_length.

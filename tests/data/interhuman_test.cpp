@@ -249,6 +249,60 @@ TEST_F(InterHuman, LongClipIsCroppedReproduciblyFromTheGenerator) {
   EXPECT_TRUE(torch::equal(item.motion1.slice(0, 0, 299), lf::motion::process_person(window).features));
 }
 
+TEST_F(InterHuman, SpeedStretchesBothRawMotionsBeforeProcessing) {
+  const auto raw1 = expected_raw(clips().shake.a), raw2 = expected_raw(clips().shake.b);  // (76, 192)
+  // A fixed speed of 2 takes every second raw frame (no draw); process_person runs on that.
+  auto fixed = config(root(), "train");
+  fixed.speed = {2.0, 2.0};
+  InterHumanDataset ds2(fixed);
+  auto g = lf::make_generator(3);
+  auto fast = ds2.get(find(ds2, "1"), g);
+  EXPECT_DOUBLE_EQ(fast.speed, 2.0);
+  EXPECT_EQ(fast.length, 37);  // 38 raw frames (0, 2, ..., 74) -> 37 feature frames
+  const auto s1 = lf::data::time_stretch(raw1, 2.0), s2 = lf::data::time_stretch(raw2, 2.0);
+  EXPECT_TRUE(torch::equal(s1, raw1.slice(0, 0, 76, 2)));
+  const auto p1 = lf::motion::process_person(s1), p2 = lf::motion::process_person(s2);
+  EXPECT_TRUE(torch::allclose(fast.motion1.slice(0, 0, 37), p1.features, 1e-5, 1e-6));
+  const auto f2 = lf::motion::rigid_transform(lf::motion::relative_transform(p1, p2), p2.features);
+  EXPECT_TRUE(torch::allclose(fast.motion2.slice(0, 0, 37), f2, 1e-5, 1e-5));
+  // The root's per-frame velocity doubles against the item as recorded.
+  InterHumanDataset plain(config(root(), "train"));
+  auto g0 = lf::make_generator(3);
+  auto slow = plain.get(find(plain, "1"), g0);
+  auto root_speed = [](const torch::Tensor& f, int64_t n) {  // mean |v_xz| of the pelvis, (n, 262) features
+    return f.slice(0, 0, n).slice(1, 66, 69).index({torch::indexing::Slice(), torch::tensor({0, 2})}).norm(2, 1).mean().item<double>();
+  };
+  EXPECT_NEAR(root_speed(fast.motion1, 37) / root_speed(slow.motion1, 75), 2.0, 0.1);
+  // A fractional speed interpolates between neighbouring raw frames.
+  const auto half = lf::data::time_stretch(raw1, 0.5);  // (151, 192)
+  EXPECT_EQ(half.size(0), 151);
+  EXPECT_TRUE(torch::allclose(half[3], 0.5 * (raw1[1] + raw1[2]), 1e-5, 1e-6));
+
+  // A range draws s log-uniformly from the item generator: reproducible, inside it, not constant.
+  auto ranged = config(root(), "train");
+  ranged.speed = {0.8, 1.25};
+  InterHumanDataset dsr(ranged);
+  std::set<int64_t> lengths;
+  for (int seed = 0; seed < 16; ++seed) {
+    auto ga = lf::make_generator(seed), gb = lf::make_generator(seed);
+    auto a = dsr.get(find(dsr, "1"), ga), b = dsr.get(find(dsr, "1"), gb);
+    EXPECT_EQ(a.speed, b.speed);
+    EXPECT_TRUE(torch::equal(a.motion1, b.motion1));
+    EXPECT_GE(a.speed, 0.8);
+    EXPECT_LE(a.speed, 1.25);
+    EXPECT_EQ(a.length, static_cast<int64_t>(std::floor(75.0 / a.speed + 1e-9)));
+    lengths.insert(a.length);
+  }
+  EXPECT_GE(lengths.size(), 6u);
+
+  for (std::vector<double> bad : {std::vector<double>{1.5, 1.0}, {0.1, 1.0}, {1.0}, {1.0, 5.0}}) {
+    auto cfg = config(root(), "train");
+    cfg.speed = bad;
+    const auto msg = error_of(cfg);
+    EXPECT_NE(msg.find("speed: got ["), std::string::npos) << msg;
+  }
+}
+
 TEST_F(InterHuman, SwapsGiveOneOfTheFourPersonOrders) {
   InterHumanDataset ds(config(root(), "train", true));
   const int64_t i = find(ds, "1");
