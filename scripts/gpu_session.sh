@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# scripts/gpu_session.sh — one device call for a short lease: builds lf (CUDA), trains the built-in
+# model (configs/train/builtin.yaml) so that it ends DEADLINE seconds after the start, copies its EMA
+# weights to $OUT, then times the shipped inference modes until the call ends. A 60-step smoke run
+# measures the step rate (bf16 autocast, else fp32 + TF32) and sets `steps` from it, so the cosine
+# schedule ends with the time. Needs LF_SHARED_DIR with data/ (default .gpu_shared). Run as
+#   DEADLINE=300 bash scripts/gpu_session.sh      (device call, carry [".gpu_shared"])
+# At most 8 files come back from $OUT: build.log, train_log.csv, config.yaml, the weights, bench.*.
+T0=$SECONDS
+DEADLINE="${DEADLINE:-270}"        # seconds after start by which training has finished
+export LF_SHARED_DIR="${LF_SHARED_DIR:-$PWD/.gpu_shared}"
+source scripts/gpu_common.sh
+el() { echo "$((SECONDS - T0))"; }
+nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
+echo "== $(nproc) cores; t=$(el)"
+lf_gpu_configure -DLF_BUILD_TESTS=OFF || exit 1
+rm -f "$OUT/configure.log"
+lf_gpu_build build.log lf_cli lf_bench || exit 1
+echo "== t=$(el)"
+# Smoke run: measures the step rate (dataset built here by gpu_train.sh the first time).
+SMOKE="steps=60 log_every=20 val_every=100000 checkpoint_every=100000 batch_size=128 amp=true"
+if ! LF_COPY_MODEL=0 LF_TRAIN_SETS="$SMOKE" bash scripts/gpu_train.sh > /tmp/train_smoke.txt 2>&1; then
+  tail -25 /tmp/train_smoke.txt; echo "== amp smoke failed; fp32 + TF32"
+  AMP=false
+  SMOKE="${SMOKE/amp=true/amp=false}"
+  LF_COPY_MODEL=0 LF_TRAIN_SETS="$SMOKE" bash scripts/gpu_train.sh > /tmp/train_smoke.txt 2>&1 || { tail -20 /tmp/train_smoke.txt; exit 1; }
+else AMP=true; fi
+cat /tmp/train_smoke.txt
+# rate from the last two log rows (steps, elapsed_s are columns 1 and last)
+RATE=$(tail -2 out/train/builtin/train_log.csv | awk -F, 'NR==1{s=$1;e=$NF} NR==2{print ($1-s)/($NF-e)}')
+LEFT=$((DEADLINE - $(el) - 20))
+STEPS=$(awk -v r="$RATE" -v l="$LEFT" 'BEGIN{print int(r*l*0.92)}')
+echo "== t=$(el): rate $RATE steps/s, $LEFT s left -> $STEPS steps, amp=$AMP"
+[ "$STEPS" -lt 300 ] && { echo "too few steps"; exit 1; }
+LF_COPY_MODEL=0 LF_TRAIN_SETS="steps=$STEPS time_limit_s=$LEFT batch_size=128 amp=$AMP val_every=1000 checkpoint_every=100000" \
+  bash scripts/gpu_train.sh 2>&1 | tail -8
+M=out/train/builtin/final.ema.pt; if [ "$(stat -c %s $M)" -lt 16000000 ]; then cp $M "$OUT/final.ema.pt"; else split -b 12M -d $M "$OUT/final.ema.pt.part"; fi; sha256sum $M; cat out/train/builtin/config.yaml | head -80
+ls -l "$OUT"
+echo "== trained; t=$(el)"
+STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
+CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)"
+qbench() {  # qbench MD FLAGS...
+  local md=$1; shift
+  timeout 45 "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
+    --sample-steps 50 --iters 3 --markdown "$OUT/$md" "$@" | tee -a "$OUT/bench.jsonl"
+  [ -f "$OUT/$md" ] && cat "$OUT/$md"
+}
+qbench bench_fast.md --samples 5 --precision fast --attention fused --cuda-graph 1 --variants unguided,both --breakdown 1
+echo "== t=$(el)"
+qbench bench_exact.md --samples 5 --precision exact --tf32 1 --attention fused --cuda-graph 1 --variants unguided,both
+echo "== t=$(el)"
