@@ -3,15 +3,38 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 20 min on a 2-core CPU (heldout 5, the four ablations 4 + 3 + 3 + 6); results under out/eval_builtin/.
+# About 20 min on a 2-core CPU (heldout 5, the four ablations 4 + 3 + 3 + 6); results under OUT.
+#   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
+# CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
+# a candidate from lf train; OUT defaults to out/eval_builtin; TABLES picks some of heldout
+# walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LF=./build/apps/lf/lf
-OUT=out/eval_builtin
-mkdir -p "$OUT"
+LF="${LF:-./build/apps/lf/lf}"
+CKPT="${1:-}"
+OUT="${2:-out/eval_builtin}"
+shift $(( $# > 2 ? 2 : $# ))
+TABLES=("$@")
+[ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation)
+mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
-$LF heldout --config configs/eval/heldout_builtin.yaml --out "$OUT/heldout" --quiet
-for c in walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation; do
-  $LF ablate --config configs/ablate/$c.yaml --out "$OUT/$c" --quiet
+# config_for SRC: SRC itself, or a copy in $OUT/configs whose overrides also name CHECKPOINT.
+config_for() {
+  local src=$1 dst="$OUT/configs/$(basename "$1")"
+  [ -z "$CKPT" ] && { echo "$src"; return; }
+  if grep -q '^set:' "$src"; then
+    sed "s|^set:|set:\n  - assets.checkpoint=$CKPT|" "$src" > "$dst"
+  else
+    { cat "$src"; printf 'set:\n  - assets.checkpoint=%s\n' "$CKPT"; } > "$dst"
+  fi
+  echo "$dst"
+}
+for t in "${TABLES[@]}"; do
+  if [ "$t" = heldout ]; then
+    $LF heldout --config "$(config_for configs/eval/heldout_builtin.yaml)" --out "$OUT/heldout" --quiet
+  else
+    $LF ablate --config "$(config_for configs/ablate/$t.yaml)" --out "$OUT/$t" --quiet
+  fi
 done
-for f in "$OUT"/heldout/table.md "$OUT"/walk_*/results.md; do echo "== $f"; cat "$f"; done
+for f in "$OUT"/heldout/table.md "$OUT"/walk_*/results.md; do [ -f "$f" ] && { echo "== $f"; cat "$f"; }; done
+exit 0

@@ -185,6 +185,7 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Gro
       auto vc = s.cfg.interhuman.dataset;
       vc.split = s.cfg.val_split;
       vc.mirror = false;
+      vc.speed = {1.0, 1.0};  // validation on the motion as recorded, comparable across recipes
       s.ih_val = std::make_unique<data::InterHumanDataset>(vc);
     }
   }
