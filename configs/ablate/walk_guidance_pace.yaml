@@ -1,0 +1,17 @@
+# Is the leader's sliding the pace? (docs/guidance.md "Is it the pace?"): leader 1 on the four walking
+# paths scaled down to 0.6 m/s (this model's own walk for the prompt) and 1.0 m/s
+# (configs/trajectories/walk/slow/), defaults, seeds 0-4:
+#   lf ablate --config configs/ablate/walk_guidance_pace.yaml --out out/eval_builtin/walk_guidance_pace
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/slow/s_curve_0.6.csv] | [configs/trajectories/walk/slow/figure_eight_0.6.csv] | [configs/trajectories/walk/slow/spiral_0.6.csv] | [configs/trajectories/walk/slow/zigzag_0.6.csv] | [configs/trajectories/walk/slow/s_curve_1.0.csv] | [configs/trajectories/walk/slow/figure_eight_1.0.csv] | [configs/trajectories/walk/slow/spiral_1.0.csv] | [configs/trajectories/walk/slow/zigzag_1.0.csv]"
+variants:
+  - "guided (defaults):"
+seeds: [0, 1, 2, 3, 4]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
+plot_axis: trajectory

@@ -1,0 +1,20 @@
+# The parts at 0.6 m/s (docs/guidance.md "Is it the pace?"): leader 1 on the four walking paths scaled to
+# this model's own walking speed, defaults vs the floor term off, both body terms off, the adapter off;
+# seeds 0-2:
+#   lf ablate --config configs/ablate/walk_guidance_pace_parts.yaml --out out/eval_builtin/walk_guidance_pace_parts
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/slow/s_curve_0.6.csv] | [configs/trajectories/walk/slow/figure_eight_0.6.csv] | [configs/trajectories/walk/slow/spiral_0.6.csv] | [configs/trajectories/walk/slow/zigzag_0.6.csv]"
+variants:
+  - "guided (defaults):"
+  - "no floor term: guidance.pace.floor_weight=0"
+  - "no body terms: guidance.pace.floor_weight=0; guidance.pace.bone_weight=0"
+  - "adapter off: guidance.adapter.enabled=false"
+seeds: [0, 1, 2]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
+plot_axis: trajectory
