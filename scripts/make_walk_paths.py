@@ -3,8 +3,10 @@
 150 frames (5 s at 30 fps), constant speed along each curve, in the canonical frame (start at the
 origin heading +Z). Each path also comes shifted 1.2 m to +X (person 1's left), for leader 2,
 who starts beside person 1. `--long` writes only the 60 s take's path instead: loop_60s.csv, 1800
-frames at 1.0 m/s around a 4 m radius circle (2.4 laps; docs/guidance.md "Long takes").
-Needs only numpy:  python3 scripts/make_walk_paths.py [--long]"""
+frames at 1.0 m/s around a 4 m radius circle (2.4 laps; docs/guidance.md "Long takes"). `--slow`
+writes only slow/<name>_<v>.csv: the four evaluation paths as written (read back from their CSVs)
+scaled to 0.6 and 1.0 m/s (docs/guidance.md "Is it the pace?").
+Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow]"""
 import sys
 import os
 import numpy as np
@@ -57,6 +59,25 @@ if __name__ == "__main__" and "--long" in sys.argv:
         for x, z in pts:
             f.write(f"{x:.4f},{z:.4f}\n")
     print(path)
+elif __name__ == "__main__" and "--slow" in sys.argv:
+    os.makedirs(os.path.join(OUT, "slow"), exist_ok=True)
+    for name in ["s_curve", "figure_eight", "spiral", "zigzag"]:
+        src = os.path.join(OUT, f"{name}.csv")
+        pts = np.loadtxt(src, delimiter=",", skiprows=2)
+        length = np.linalg.norm(np.diff(pts, axis=0), axis=1).sum()
+        with open(src) as f:  # the speed its header states, e.g. "(1.48 m/s)"
+            stated = float(f.readline().split("(")[1].split(" m/s")[0])
+        for speed in (0.6, 1.0):
+            k = speed / stated  # the geometry scaled by k: the same curve, slower
+            tag = f"{name}_{speed:.1f}"
+            path = os.path.join(OUT, "slow", f"{tag}.csv")
+            with open(path, "w") as f:
+                f.write(f"# {tag}: configs/trajectories/walk/{name}.csv scaled by {k:.4f}: {length * k:.2f} m in "
+                        f"{FRAMES} frames ({length * k / FRAMES * FPS:.2f} m/s)\n")
+                f.write("x,z\n")
+                for x, z in pts * k:
+                    f.write(f"{x:.4f},{z:.4f}\n")
+            print(path)
 elif __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     for name in ["s_curve", "figure_eight", "spiral", "zigzag", "line"]:
