@@ -1,6 +1,6 @@
 # The parts at 0.6 m/s (docs/guidance.md "Is it the pace?"): leader 1 on the four walking paths scaled to
-# this model's own walking speed, defaults vs the floor term off, both body terms off, the adapter off;
-# seeds 0-2:
+# this model's own walking speed, defaults vs the floor term off, both body terms off, the adapter off,
+# the paper-literal window-only edit, half strength after the window, a smoother offset; seeds 0-2:
 #   lf ablate --config configs/ablate/walk_guidance_pace_parts.yaml --out out/eval_builtin/walk_guidance_pace_parts
 kind: generate
 base: configs/generate/builtin.yaml
@@ -15,6 +15,9 @@ variants:
   - "no floor term: guidance.pace.floor_weight=0"
   - "no body terms: guidance.pace.floor_weight=0; guidance.pace.bone_weight=0"
   - "adapter off: guidance.adapter.enabled=false"
+  - "window only (paper-literal): guidance.pace.bone_weight=0; guidance.pace.floor_weight=0; guidance.pace.opt_steps=window; guidance.pace.mode=root; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final"
+  - "half strength after the window: guidance.pace.late_scale=0.5"
+  - "smoother offset (sigma 15): guidance.pace.smooth_sigma=15"
 seeds: [0, 1, 2]
 metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
 plot_axis: trajectory
