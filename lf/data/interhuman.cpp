@@ -210,7 +210,11 @@ InterHumanItem InterHumanDataset::get(int64_t index, torch::Generator& gen) cons
   item.text = strip(e.texts[static_cast<size_t>(randint(static_cast<int64_t>(e.texts.size()), gen))]);
   auto m1 = raw_motion(index, 1), m2 = raw_motion(index, 2);  // (T, 192) each
   const double lo = cfg_.speed[0], hi = cfg_.speed[1];
-  item.speed = lo == hi ? lo : std::exp(std::log(lo) + lf::rand({1}, gen).item<double>() * (std::log(hi) - std::log(lo)));
+  if (lo == hi) {
+    item.speed = lo;  // a fixed speed (1 = off): no draw
+  } else {
+    item.speed = std::exp(std::log(lo) + lf::rand({1}, gen).item<double>() * (std::log(hi) - std::log(lo)));
+  }
   if (item.speed != 1.0) {
     auto s1 = time_stretch(m1, item.speed), s2 = time_stretch(m2, item.speed);  // (T', 192)
     if (s1.size(0) >= kMinProcessFrames) {

@@ -257,7 +257,7 @@ TEST_F(InterHuman, SpeedStretchesBothRawMotionsBeforeProcessing) {
   InterHumanDataset ds2(fixed);
   auto g = lf::make_generator(3);
   auto fast = ds2.get(find(ds2, "1"), g);
-  EXPECT_DOUBLE_EQ(fast.speed, 2.0);
+  EXPECT_EQ(fast.speed, 2.0);
   EXPECT_EQ(fast.length, 37);  // 38 raw frames (0, 2, ..., 74) -> 37 feature frames
   const auto s1 = lf::data::time_stretch(raw1, 2.0), s2 = lf::data::time_stretch(raw2, 2.0);
   EXPECT_TRUE(torch::equal(s1, raw1.slice(0, 0, 76, 2)));
@@ -270,7 +270,8 @@ TEST_F(InterHuman, SpeedStretchesBothRawMotionsBeforeProcessing) {
   auto g0 = lf::make_generator(3);
   auto slow = plain.get(find(plain, "1"), g0);
   auto root_speed = [](const torch::Tensor& f, int64_t n) {  // mean |v_xz| of the pelvis, (n, 262) features
-    return f.slice(0, 0, n).slice(1, 66, 69).index({torch::indexing::Slice(), torch::tensor({0, 2})}).norm(2, 1).mean().item<double>();
+    const auto v = f.slice(0, 0, n).slice(1, 66, 69);  // pelvis velocity (n, 3)
+    return v.index({torch::indexing::Slice(), torch::tensor({0, 2})}).norm(2, 1).mean().item<double>();
   };
   EXPECT_NEAR(root_speed(fast.motion1, 37) / root_speed(slow.motion1, 75), 2.0, 0.1);
   // A fractional speed interpolates between neighbouring raw frames.
