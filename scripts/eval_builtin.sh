@@ -3,12 +3,13 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 25 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1); results under OUT.
+# About 55 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5); results
+# under OUT.
 #   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
 # CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
 # a candidate from lf train; OUT defaults to out/eval_builtin; TABLES picks some of heldout
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-# walk_guidance_pace walk_guidance_pace_parts.
+# walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -17,7 +18,7 @@ OUT="${2:-out/eval_builtin}"
 shift $(( $# > 2 ? 2 : $# ))
 TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-  walk_guidance_pace walk_guidance_pace_parts)
+  walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
 # config_for SRC: SRC itself, or a copy in $OUT/configs whose overrides also name CHECKPOINT.

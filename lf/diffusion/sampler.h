@@ -29,6 +29,9 @@ struct StepState {
   torch::Tensor x_t;            ///< (B, T, F) normalised; before_model may replace / edit it
   torch::Tensor x0;             ///< (B, T, F) model prediction, set after the model call; after_model may edit it
   torch::Tensor x_prev;         ///< (B, T, F) the step's output x_{t-1}; set only for on_step
+  /// A differentiable denoiser for hooks that steer x_t through the network (SampleOptions.grad_fn,
+  /// else the loop's own); called with x_t and a (B,) int64 t on x_t's device. Not owned.
+  const std::function<torch::Tensor(const torch::Tensor&, const torch::Tensor&)>* denoise = nullptr;
 };
 
 /// Guidance plugs in here. Both callbacks run for every model call, in hook order.
@@ -55,6 +58,7 @@ struct SampleOptions {
   double eta = 0;                ///< DDIM eta in [0, 1]; 0 = deterministic
   std::vector<StepHook*> hooks;  ///< not owned; called in order
   std::function<bool(const StepState&)> on_step;  ///< after each step; return false to stop
+  DenoiseFn grad_fn;             ///< StepState::denoise: the loop's fn without what blocks autograd (CUDA graphs)
 };
 
 struct SampleResult {

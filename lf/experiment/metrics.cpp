@@ -243,6 +243,10 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
       r.set("replaced", s.replaced);
       r.set("traj_err_before_m", s.traj_err_before_m);
       r.set("traj_err_after_m", s.traj_err_after_m);
+      if (s.steered) {
+        r.set("steer_loss_before", s.steer_loss_before);
+        r.set("steer_loss_after", s.steer_loss_after);
+      }
       replaced += s.replaced;
       optimised += s.optimised;
       if (first_err < 0) first_err = s.traj_err_before_m;

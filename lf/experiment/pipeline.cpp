@@ -138,7 +138,7 @@ model::InferencePlan InterGenPipeline::set_inference(const model::InferenceConfi
   return plan_;
 }
 
-diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, double cfg_weight) {
+diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, double cfg_weight, bool graph) {
   auto c = cond.to(device_);                                            // (B, W)
   if (cfg_weight != 1.0) c = torch::cat({c, torch::zeros_like(c)}, 0);  // (2B, W): cond rows then uncond rows
   // in = {x (B, T, F), t (B,) int64, cond rows (B or 2B, W)} -> {x0 (B, T, F)}, fp32 in both modes
@@ -148,7 +148,7 @@ diffusion::DenoiseFn InterGenPipeline::cfg_denoiser(const torch::Tensor& cond, d
     auto out = net_->denoise(torch::cat({in[0], in[0]}, 0), torch::cat({t, t}, 0), in[2]);    // (2B, T, F)
     return {diffusion::cfg_combine(out, cfg_weight)};                                         // (B, T, F)
   };
-  if (plan_.cuda_graph) {
+  if (plan_.cuda_graph && graph) {
     // One graph per weight (and shapes), kept across samples: cond is an input, not a constant.
     auto it = graphs_.find(cfg_weight);
     if (it == graphs_.end()) it = graphs_.emplace(cfg_weight, graphed(std::move(fn), graph_status_)).first;
@@ -180,6 +180,7 @@ diffusion::SampleResult InterGenPipeline::sample(const torch::Tensor& cond, cons
            dcfg.strategy, base.eta);
   opt.method = base.method;
   opt.eta = base.eta;
+  if (!opt.grad_fn) opt.grad_fn = cfg_denoiser(cond, dcfg.cfg_weight, /*graph=*/false);  // hooks' autograd path
   return diffusion::sample(schedule, cfg_denoiser(cond, dcfg.cfg_weight), x_T.to(device_), opt, gen);
 }
 

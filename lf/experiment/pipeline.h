@@ -73,8 +73,9 @@ class InterGenPipeline {
 
   /// The CFG denoiser for a fixed cond (B, W): x (B, T, F) fp32, t (B,) -> x0 (B, T, F) fp32 (its
   /// matrix products may run in bf16: inference precision fast). weight 1 runs only the conditional
-  /// branch (no doubled batch). With CUDA graphs on, each shape is captured once and replayed.
-  diffusion::DenoiseFn cfg_denoiser(const torch::Tensor& cond, double cfg_weight);
+  /// branch (no doubled batch). With CUDA graphs on (and graph), each shape is captured once and
+  /// replayed; graph = false gives the plain calls, which autograd can differentiate.
+  diffusion::DenoiseFn cfg_denoiser(const torch::Tensor& cond, double cfg_weight, bool graph = true);
 
   /// Full DDIM/DDPM sampling from x_T (B, T, F) normalised; result x0 normalised (B, T, F).
   diffusion::SampleResult sample(const torch::Tensor& cond, const torch::Tensor& x_T,

@@ -10,6 +10,7 @@ lf_add_library(guidance
     ksa_objective.cpp
     pace_controller.cpp
     shapes.cpp
+    steer.cpp
     trajectory.cpp
     trajectory_io.cpp
   DEPS lf::core lf::io lf::motion lf::diffusion)

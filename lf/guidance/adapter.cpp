@@ -109,16 +109,7 @@ Adapter::Adapter(AdapterConfig cfg, int64_t leader, lf::motion::Normalizer norma
     : cfg_(std::move(cfg)), leader_(leader), follower_(1 - leader), norm_(std::move(normalizer)) {
   cfg_.validate();
   LF_CHECK(leader == 0 || leader == 1, "adapter: leader person: got {}, expected 0 or 1 (one leader)", leader);
-  auto in = window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps);
-  std::vector<int64_t> ks;  // in loop order: k descending
-  for (int64_t k = static_cast<int64_t>(in.size()) - 1; k >= 0; --k)
-    if (in[static_cast<size_t>(k)]) ks.push_back(k);
-  const int64_t n = static_cast<int64_t>(ks.size());
-  const int64_t m = std::min<int64_t>(cfg_.num_steps, n);
-  for (int64_t i = 0; i < m; ++i) {
-    int64_t idx = m == 1 ? (n - 1) / 2 : static_cast<int64_t>(std::lround(static_cast<double>(i) * (n - 1) / (m - 1)));
-    if (steps_.empty() || steps_.back() != ks[static_cast<size_t>(idx)]) steps_.push_back(ks[static_cast<size_t>(idx)]);
-  }
+  steps_ = spread_steps(window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps), cfg_.num_steps);
 }
 
 void Adapter::to_device(torch::Device d, torch::ScalarType dtype) const {

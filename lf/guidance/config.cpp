@@ -86,12 +86,30 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"skeleton and floor terms: the steps k below this are left to the network (its bones and feet are then "
            "its own, not stamped)",
            lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("steer_window", steer_window,
+          {"steps {hi, lo} (window_unit) where x_t is moved against the gradient, through the network, of the leader's "
+           "root error in the x0 the network predicts (reconstruction guidance; the network makes the change)",
+           lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("steer_num_steps", steer_num_steps,
+          {"steered steps, evenly spread over steer_window, its first and last included (0 = every step of it)",
+           lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("steer_iters", steer_iters,
+          {"gradient steps through the network per steered step, each one extra forward and backward pass (0 = off)",
+           lf::Range{0, 100}});
+  v.field("steer_rate", steer_rate,
+          {"fraction of the root loss a steering step removes to first order (a Polyak step per sample)", lf::Range{0, 1}});
+  v.field("steer_max_step", steer_max_step,
+          {"cap of a steering step: RMS change per x_t entry in normalised units (0 = no cap)", lf::Range{0, 100}});
 }
 
 void PaceControllerConfig::validate() const {
   check_choice("pace.leader", leader, {"1", "2", "both"});
   check_choice("pace.window_unit", window_unit, {"fraction", "step"});
   check_window("pace", window, window_unit);
+  check_window("pace.steer", steer_window, window_unit);
+  LF_CHECK(steer_num_steps >= 0 && steer_iters >= 0 && steer_rate >= 0 && steer_rate <= 1 && steer_max_step >= 0,
+           "pace: steer_iters ({}) and steer_max_step ({}) must be >= 0 and steer_rate ({}) in [0, 1]", steer_iters,
+           steer_max_step, steer_rate);
   check_choice("pace.mode", mode, {"root", "rigid"});
   check_choice("pace.optimizer", optimizer, {"adam", "sgd"});
   check_choice("pace.opt_steps", opt_steps, {"all", "window"});
@@ -190,6 +208,21 @@ std::vector<bool> window_steps(const std::vector<double>& window, const std::str
     in[k] = pos <= window[0] && pos >= window[1];
   }
   return in;
+}
+
+std::vector<int64_t> spread_steps(const std::vector<bool>& in, int64_t count) {
+  std::vector<int64_t> ks;  // in loop order: k descending
+  for (int64_t k = static_cast<int64_t>(in.size()) - 1; k >= 0; --k)
+    if (in[static_cast<size_t>(k)]) ks.push_back(k);
+  const int64_t n = static_cast<int64_t>(ks.size());
+  if (count <= 0 || count >= n) return ks;
+  std::vector<int64_t> out;
+  for (int64_t i = 0; i < count; ++i) {
+    int64_t idx = count == 1 ? (n - 1) / 2
+                             : static_cast<int64_t>(std::lround(static_cast<double>(i) * (n - 1) / (count - 1)));
+    if (out.empty() || out.back() != ks[static_cast<size_t>(idx)]) out.push_back(ks[static_cast<size_t>(idx)]);
+  }
+  return out;
 }
 
 }  // namespace lf::guidance

@@ -9,6 +9,7 @@
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
 #include "lf/motion/temporal.h"
+#include "lf/guidance/steer.h"
 
 namespace lf::guidance {
 namespace {
@@ -76,6 +77,10 @@ PaceController::PaceController(PaceControllerConfig cfg, PaceTargets targets, lf
   targets_.mask = targets_.mask.to(torch::kBool);
   targets_.points = torch::where(targets_.mask, targets_.points, torch::zeros_like(targets_.points));
   in_window_ = window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps);
+  in_steer_.assign(timestep_map.size(), false);
+  for (int64_t k : spread_steps(window_steps(cfg_.steer_window, cfg_.window_unit, timestep_map, diffusion_steps),
+                                cfg_.steer_num_steps))
+    in_steer_[static_cast<size_t>(k)] = true;
 }
 
 bool PaceController::in_window(int64_t k) const {
@@ -155,11 +160,42 @@ torch::Tensor PaceController::floor_delta(const torch::Tensor& feat, bool edit_v
 }
 
 void PaceController::before_model(lf::diffusion::StepState& s) {
-  if (!in_window(s.k)) return;
+  const bool steer_here = cfg_.steer_iters > 0 && s.k >= 0 && s.k < static_cast<int64_t>(in_steer_.size()) &&
+                          in_steer_[static_cast<size_t>(s.k)];
+  if (!in_window(s.k) && !steer_here) return;
   LF_CHECK(s.x_t.dim() == 3 && s.x_t.size(2) == kPersons * kFeatDim && s.x_t.size(0) == targets_.points.size(0) &&
                s.x_t.size(1) == targets_.points.size(2),
            "pace: x_t {} does not match the targets (B, 2, T, 3) = {}", lf::detail::shape_str(s.x_t.sizes().vec()),
            lf::detail::shape_str(targets_.points.sizes().vec()));
+  if (in_window(s.k)) replace(s);
+  if (steer_here) steer(s);
+}
+
+void PaceController::steer(lf::diffusion::StepState& s) {
+  LF_CHECK(s.denoise != nullptr && static_cast<bool>(*s.denoise),
+           "pace.steer_iters: the sampler gave the hook no differentiable denoiser (StepState::denoise)");
+  to_device(s.x_t.device());
+  const auto& norm = *norm_d_;
+  const int64_t B = s.x_t.size(0);
+  auto loss = [&](const torch::Tensor& x0) {                                       // (B, T, 524) -> (B,)
+    auto l = torch::zeros({B}, x0.options().dtype(torch::kFloat32));
+    for (int64_t p : leaders_) {
+      auto root = norm.denormalize(person(x0, p).to(torch::kFloat32)).narrow(-1, 0, kCoords);  // (B, T, 3)
+      auto m = mask_d_.select(1, p).to(torch::kFloat32);
+      l = l + ((root - points_d_.select(1, p)) * m).pow(2).sum({1, 2});
+    }
+    return l;
+  };
+  auto t = torch::full({B}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));
+  auto r = steer_through_network(*s.denoise, s.x_t, t, loss, cfg_.steer_rate, cfg_.steer_iters, cfg_.steer_max_step);
+  s.x_t = r.x_t.to(s.x_t.scalar_type());
+  auto& st = stats_for(s);
+  st.steered = true;
+  st.steer_loss_before = r.loss_before;
+  st.steer_loss_after = r.loss_after;
+}
+
+void PaceController::replace(lf::diffusion::StepState& s) {
   const auto dev = s.x_t.device();
   to_device(dev);
   const auto& norm = *norm_d_;

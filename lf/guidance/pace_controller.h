@@ -1,7 +1,8 @@
 // lf/guidance/pace_controller.h — the Pace Controller (paper §3.2, Algorithm 1; issue 4 §2) as a
 // diffusion StepHook: inside its window it replaces the leader's trajectory part of x_t by the
 // target (before the model call), and at every step (or only in the window) it optimises the
-// leader's predicted x0 against the target (after the model call). Also owns the
+// leader's predicted x0 against the target (after the model call); in its steering window it also
+// moves x_t through the network toward the target (steer.h). Also owns the
 // feature-space edits shared with the adapter (a per-frame root offset applied to the root only,
 // or rigidly to all 22 joints with consistent velocities).
 #pragma once
@@ -58,6 +59,10 @@ class PaceController : public lf::diffusion::StepHook {
 
  private:
   bool in_window(int64_t k) const;
+  /// The window's x_t replacement (before the model call).
+  void replace(lf::diffusion::StepState& s);
+  /// Reconstruction guidance of the leaders' roots through s.denoise (lf/guidance/steer.h).
+  void steer(lf::diffusion::StepState& s);
   /// True for the steps that come after the window in sampling order (k below it).
   bool after_window(int64_t k) const;
   StepStats& stats_for(const lf::diffusion::StepState& s);
@@ -81,6 +86,7 @@ class PaceController : public lf::diffusion::StepHook {
   PaceTargets targets_;
   lf::motion::Normalizer norm_;
   std::vector<bool> in_window_;
+  std::vector<bool> in_steer_;   ///< by respaced k: steer_window
   std::vector<int64_t> leaders_;
   bool rigid_ = true;
   torch::Generator gen_;

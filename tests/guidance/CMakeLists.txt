@@ -6,3 +6,6 @@ lf_add_test(lf_pace_tests SOURCES pace_test.cpp DEPS lf::guidance lf::eval lf::m
             FIXTURES golden_tiny)
 target_compile_definitions(lf_pace_tests PRIVATE LF_GOLDEN_TINY_ARCHIVE="${CMAKE_BINARY_DIR}/golden/intergen-tiny.pt")
 lf_add_test(lf_group_tests SOURCES group_test.cpp DEPS lf::guidance LABELS unit)
+lf_add_test(lf_steer_tests SOURCES steer_test.cpp DEPS lf::guidance lf::eval lf::model lf::io LABELS golden
+            FIXTURES golden_tiny)
+target_compile_definitions(lf_steer_tests PRIVATE LF_GOLDEN_TINY_ARCHIVE="${CMAKE_BINARY_DIR}/golden/intergen-tiny.pt")

@@ -27,20 +27,17 @@
 #include "lf/model/intergen.h"
 #include "lf/motion/features.h"
 #include "lf/motion/normalizer.h"
+#include "tests/guidance/golden_sampling.h"
 #include "tests/support/testing.h"
 
 namespace lf::guidance {
 namespace {
 
 using lf::motion::kFeatDim;
-constexpr int64_t kFrames = 60;
-constexpr double kCfgWeight = 3.5;
-constexpr uint64_t kSeed = 7;
+constexpr int64_t kFrames = test::kGoldenFrames;
+constexpr uint64_t kSeed = test::kGoldenSeed;
 
-lf::motion::Normalizer golden_normalizer() {
-  return lf::motion::Normalizer::from_files(lf::test::shared_path("golden/intergen-tiny/global_mean.npy"),
-                                            lf::test::shared_path("golden/intergen-tiny/global_std.npy"));
-}
+using test::golden_normalizer;
 
 // ---------------------------------------------------------------- unit: edits, windows, configs
 
@@ -143,47 +140,7 @@ GuidanceConfig projection_config() {
   return g;
 }
 
-class PaceGolden : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    model_ = std::make_unique<model::InterGen>(model::ModelConfig::golden_tiny());
-    lf::io::load_state_dict(**model_, lf::io::load_tensor_archive(LF_GOLDEN_TINY_ARCHIVE), true);
-    (*model_)->eval();
-  }
-  static void TearDownTestSuite() { model_.reset(); }
-
-  PaceGolden() : norm_(golden_normalizer()), sched_(diffusion::sampling_schedule(dcfg_)) {
-    auto gen = lf::make_generator(kSeed);
-    const int64_t w = (*model_)->config().clip_width;
-    auto cond = lf::randn({1, w}, gen);                                             // (1, W)
-    auto c2 = torch::cat({cond, torch::zeros_like(cond)}, 0);                       // (2, W)
-    auto* net = model_.get();
-    fn_ = [net, c2](const torch::Tensor& x, const torch::Tensor& t) {
-      auto out = (*net)->denoise(torch::cat({x, x}, 0), torch::cat({t, t}, 0), c2);  // (2, T, 524)
-      return diffusion::cfg_combine(out, kCfgWeight);                                // (1, T, 524)
-    };
-    x_T_ = lf::randn({1, kFrames, 2 * kFeatDim}, gen);                              // (1, T, 524)
-  }
-
-  torch::Tensor run(std::vector<diffusion::StepHook*> hooks) {
-    auto opt = diffusion::sample_options(dcfg_);
-    opt.hooks = std::move(hooks);
-    return diffusion::sample(sched_, fn_, x_T_, opt, nullptr).x0;                    // (1, T, 524)
-  }
-  double avg_err(const torch::Tensor& x0, const Trajectory& tr, int64_t person = 0) {
-    auto den = norm_.denormalize(x0[0].narrow(-1, person * kFeatDim, kFeatDim));   // (T, 262)
-    auto root = den.narrow(-1, 0, 3);
-    return lf::eval::trajectory_errors(root, tr.points, tr.mask).avg_err_m;
-  }
-
-  static std::unique_ptr<model::InterGen> model_;
-  diffusion::DiffusionConfig dcfg_;
-  lf::motion::Normalizer norm_;
-  diffusion::Schedule sched_;
-  diffusion::DenoiseFn fn_;
-  torch::Tensor x_T_;
-};
-std::unique_ptr<model::InterGen> PaceGolden::model_;
+using PaceGolden = test::GoldenSampling;
 
 TEST_F(PaceGolden, EveryTermDisabledIsBitIdenticalToUnguided) {
   GuidanceConfig g0;

@@ -1,0 +1,25 @@
+# Steering through the network (docs/guidance.md "Steering through the network"): leader 1 on the four
+# walking paths at 0.6 m/s (this model's own pace), the Pace Controller's defaults against x_t steered
+# by the gradient of the root error through the network (pace.steer_*), alone (three strengths, adapter
+# off and on) and before the defaults; seeds 0-2 (about 25 min on 2 cores):
+#   lf ablate --config configs/ablate/walk_guidance_steer.yaml --out out/eval_builtin/walk_guidance_steer
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/slow/s_curve_0.6.csv] | [configs/trajectories/walk/slow/figure_eight_0.6.csv] | [configs/trajectories/walk/slow/spiral_0.6.csv] | [configs/trajectories/walk/slow/zigzag_0.6.csv]"
+variants:
+  - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
+  - "guided (defaults):"
+  - "steered only (3 x 0.8, every step): guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
+  - "steered only (4 x 0.9): guidance.pace.steer_iters=4; guidance.pace.steer_rate=0.9; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
+  - "steered only (2 x 1.0): guidance.pace.steer_iters=2; guidance.pace.steer_rate=1.0; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
+  - "steered only (3 x 0.8, adapter on): guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]"
+  - "steered, then the defaults: guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]"
+  - "steered at 5 early steps (2 x 0.8), then the defaults: guidance.pace.steer_iters=2; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.5]; guidance.pace.steer_num_steps=5"
+seeds: [0, 1, 2]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, penetration_ratio, sample_s]
+plot_axis: trajectory

@@ -1,0 +1,17 @@
+# Steering through the network on the full-size walking paths (1.3-1.7 m/s; docs/guidance.md "Steering
+# through the network"): leader 1, the defaults against x_t steered through the network alone; seeds 0-2:
+#   lf ablate --config configs/ablate/walk_guidance_steer_full.yaml --out out/eval_builtin/walk_guidance_steer_full
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "guided (defaults):"
+  - "steered only (3 x 0.8, every step): guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
+seeds: [0, 1, 2]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, penetration_ratio, sample_s]
+plot_axis: trajectory
