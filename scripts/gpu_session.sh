@@ -6,8 +6,12 @@
 # schedule ends with the time. Needs LF_SHARED_DIR with data/ (default .gpu_shared). Run as
 #   DEADLINE=300 bash scripts/gpu_session.sh      (device call, carry [".gpu_shared"])
 # At most 8 files come back from $OUT: build.log, train_log.csv, config.yaml, the weights, bench.*.
+# Training across two back-to-back calls on one warm machine (build, data and checkpoint kept):
+#   TRAIN_TOTAL_S=900 DEADLINE=560 BENCH=0 bash scripts/gpu_session.sh   (steps for 900 s of training)
+#   RESUME=1 DEADLINE=560 bash scripts/gpu_session.sh                     (continues final.pt to them)
 T0=$SECONDS
 DEADLINE="${DEADLINE:-270}"        # seconds after start by which training has finished
+RESUME="${RESUME:-0}"; BENCH="${BENCH:-1}"
 export LF_SHARED_DIR="${LF_SHARED_DIR:-$PWD/.gpu_shared}"
 source scripts/gpu_common.sh
 el() { echo "$((SECONDS - T0))"; }
@@ -17,6 +21,13 @@ lf_gpu_configure -DLF_BUILD_TESTS=OFF || exit 1
 rm -f "$OUT/configure.log"
 lf_gpu_build build.log lf_cli lf_bench || exit 1
 echo "== t=$(el)"
+if [ "$RESUME" = 1 ] && [ -f out/train/builtin/final.pt ] && [ -f out/train/builtin/session.env ]; then
+  source out/train/builtin/session.env   # AMP, STEPS of the first call
+  LEFT=$((DEADLINE - $(el) - 20))
+  echo "== t=$(el): resuming $(tail -1 out/train/builtin/train_log.csv | cut -d, -f1) -> $STEPS steps, $LEFT s, amp=$AMP"
+  LF_COPY_MODEL=0 LF_TRAIN_SETS="resume=out/train/builtin/final.pt steps=$STEPS time_limit_s=$LEFT batch_size=128 amp=$AMP val_every=1000 checkpoint_every=100000" \
+    bash scripts/gpu_train.sh 2>&1 | tail -8
+else
 # Smoke run: measures the step rate (dataset built here by gpu_train.sh the first time).
 SMOKE="steps=60 log_every=20 val_every=100000 checkpoint_every=100000 batch_size=128 amp=true"
 if ! LF_COPY_MODEL=0 LF_TRAIN_SETS="$SMOKE" bash scripts/gpu_train.sh > /tmp/train_smoke.txt 2>&1; then
@@ -29,14 +40,18 @@ cat /tmp/train_smoke.txt
 # rate from the last two log rows (steps, elapsed_s are columns 1 and last)
 RATE=$(tail -2 out/train/builtin/train_log.csv | awk -F, 'NR==1{s=$1;e=$NF} NR==2{print ($1-s)/($NF-e)}')
 LEFT=$((DEADLINE - $(el) - 20))
-STEPS=$(awk -v r="$RATE" -v l="$LEFT" 'BEGIN{print int(r*l*0.92)}')
-echo "== t=$(el): rate $RATE steps/s, $LEFT s left -> $STEPS steps, amp=$AMP"
+TOTAL="${TRAIN_TOTAL_S:-$LEFT}"
+STEPS=$(awk -v r="$RATE" -v l="$TOTAL" 'BEGIN{print int(r*l*0.92)}')
+echo "== t=$(el): rate $RATE steps/s, $LEFT s left of $TOTAL s -> $STEPS steps, amp=$AMP"
 [ "$STEPS" -lt 300 ] && { echo "too few steps"; exit 1; }
+echo "AMP=$AMP STEPS=$STEPS" > out/train/builtin/session.env
 LF_COPY_MODEL=0 LF_TRAIN_SETS="steps=$STEPS time_limit_s=$LEFT batch_size=128 amp=$AMP val_every=1000 checkpoint_every=100000" \
   bash scripts/gpu_train.sh 2>&1 | tail -8
+fi
 M=out/train/builtin/final.ema.pt; if [ "$(stat -c %s $M)" -lt 16000000 ]; then cp $M "$OUT/final.ema.pt"; else split -b 12M -d $M "$OUT/final.ema.pt.part"; fi; sha256sum $M; cat out/train/builtin/config.yaml | head -80
 ls -l "$OUT"
 echo "== trained; t=$(el)"
+[ "$BENCH" = 1 ] || exit 0
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)"
 qbench() {  # qbench MD FLAGS...
