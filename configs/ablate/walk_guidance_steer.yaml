@@ -1,7 +1,7 @@
 # Steering through the network (docs/guidance.md "Steering through the network"): leader 1 on the four
 # walking paths at 0.6 m/s (this model's own pace), the Pace Controller's defaults against x_t steered
-# by the gradient of the root error through the network (pace.steer_*), alone (three strengths, adapter
-# off and on) and before the defaults; seeds 0-2 (about 25 min on 2 cores):
+# by the gradient of the root error through the network (pace.steer_*), alone (three strengths, half the
+# steps, adapter off and on) and before the defaults; seeds 0-2 (about 25 min on 2 cores):
 #   lf ablate --config configs/ablate/walk_guidance_steer.yaml --out out/eval_builtin/walk_guidance_steer
 kind: generate
 base: configs/generate/builtin.yaml
@@ -17,6 +17,7 @@ variants:
   - "steered only (3 x 0.8, every step): guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
   - "steered only (4 x 0.9): guidance.pace.steer_iters=4; guidance.pace.steer_rate=0.9; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
   - "steered only (2 x 1.0): guidance.pace.steer_iters=2; guidance.pace.steer_rate=1.0; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
+  - "steered only (2 x 1.0, t/T <= 0.5): guidance.pace.steer_iters=2; guidance.pace.steer_rate=1.0; guidance.pace.steer_window=[0.5,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]; guidance.adapter.enabled=false"
   - "steered only (3 x 0.8, adapter on): guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]; guidance.pace.opt_iters=0; guidance.pace.window=[0,0]"
   - "steered, then the defaults: guidance.pace.steer_iters=3; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.0]"
   - "steered at 5 early steps (2 x 0.8), then the defaults: guidance.pace.steer_iters=2; guidance.pace.steer_rate=0.8; guidance.pace.steer_window=[0.95,0.5]; guidance.pace.steer_num_steps=5"
