@@ -108,8 +108,8 @@ void PaceControllerConfig::validate() const {
   check_window("pace", window, window_unit);
   check_window("pace.steer", steer_window, window_unit);
   LF_CHECK(steer_num_steps >= 0 && steer_iters >= 0 && steer_rate >= 0 && steer_rate <= 1 && steer_max_step >= 0,
-           "pace: steer_iters ({}) and steer_max_step ({}) must be >= 0 and steer_rate ({}) in [0, 1]", steer_iters,
-           steer_max_step, steer_rate);
+           "pace: steer_num_steps ({}), steer_iters ({}) and steer_max_step ({}) must be >= 0 and steer_rate ({}) in "
+           "[0, 1]", steer_num_steps, steer_iters, steer_max_step, steer_rate);
   check_choice("pace.mode", mode, {"root", "rigid"});
   check_choice("pace.optimizer", optimizer, {"adam", "sgd"});
   check_choice("pace.opt_steps", opt_steps, {"all", "window"});

@@ -39,10 +39,10 @@ struct PaceControllerConfig : lf::Config {
   double bone_weight = 0.5;                ///< skeleton term: fraction of the way to the leader's median bone lengths per step
   double floor_weight = 0.25;              ///< floor term: fraction of the way to the lowest foot on y = 0 per step
   int64_t body_min_step = 0;               ///< skeleton and floor terms run at optimised steps k >= this (the last stay the network's)
-  std::vector<double> steer_window{0.9, 0.3};  ///< {hi, lo} (window_unit): steps where x_t is steered through the network
+  std::vector<double> steer_window{0.5, 0.0};  ///< {hi, lo} (window_unit): steps where x_t is steered through the network
   int64_t steer_num_steps = 0;             ///< steered steps, evenly spread over steer_window (0 = all of its steps)
   int64_t steer_iters = 0;                 ///< gradient steps on x_t through the network per steered step (0 = off)
-  double steer_rate = 0.5;                 ///< fraction of the root loss each step removes to first order (Polyak step)
+  double steer_rate = 1.0;                 ///< fraction of the root loss each step removes to first order (Polyak step)
   double steer_max_step = 0.05;            ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
@@ -111,7 +111,7 @@ struct StepStats {
   bool replaced = false;          ///< pace: x_t replacement ran at this step
   bool optimised = false;         ///< x0 optimisation ran at this step
   bool steered = false;           ///< pace: x_t was steered through the network at this step
-  double steer_loss_before = 0;   ///< pace: root loss (m², summed) of the network's x0 before / after steering
+  double steer_loss_before = 0;   ///< pace: root loss (m², summed) of the network's x0 at x_t before steering / at the steered x_t
   double steer_loss_after = 0;
   double loss_before = 0;         ///< pace: root MSE (m^2) before; adapter: S = L_joint + lambda L_vel
   double loss_after = 0;

@@ -5,11 +5,11 @@
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
+#include "lf/guidance/steer.h"
 #include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
 #include "lf/motion/temporal.h"
-#include "lf/guidance/steer.h"
 
 namespace lf::guidance {
 namespace {
@@ -175,24 +175,23 @@ void PaceController::steer(lf::diffusion::StepState& s) {
   LF_CHECK(s.denoise != nullptr && static_cast<bool>(*s.denoise),
            "pace.steer_iters: the sampler gave the hook no differentiable denoiser (StepState::denoise)");
   to_device(s.x_t.device());
-  const auto& norm = *norm_d_;
-  const int64_t B = s.x_t.size(0);
-  auto loss = [&](const torch::Tensor& x0) {                                       // (B, T, 524) -> (B,)
-    auto l = torch::zeros({B}, x0.options().dtype(torch::kFloat32));
-    for (int64_t p : leaders_) {
-      auto root = norm.denormalize(person(x0, p).to(torch::kFloat32)).narrow(-1, 0, kCoords);  // (B, T, 3)
-      auto m = mask_d_.select(1, p).to(torch::kFloat32);
-      l = l + ((root - points_d_.select(1, p)) * m).pow(2).sum({1, 2});
-    }
-    return l;
-  };
-  auto t = torch::full({B}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));
+  auto t = torch::full({s.x_t.size(0)}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));
+  auto loss = [this](const torch::Tensor& x0) { return root_loss(x0); };
   auto r = steer_through_network(*s.denoise, s.x_t, t, loss, cfg_.steer_rate, cfg_.steer_iters, cfg_.steer_max_step);
   s.x_t = r.x_t.to(s.x_t.scalar_type());
   auto& st = stats_for(s);
   st.steered = true;
   st.steer_loss_before = r.loss_before;
-  st.steer_loss_after = r.loss_after;
+}
+
+torch::Tensor PaceController::root_loss(const torch::Tensor& x0) const {
+  auto l = torch::zeros({x0.size(0)}, x0.options().dtype(torch::kFloat32));          // (B,)
+  for (int64_t p : leaders_) {
+    auto root = norm_d_->denormalize(person(x0, p).to(torch::kFloat32)).narrow(-1, 0, kCoords);  // (B, T, 3)
+    auto m = mask_d_.select(1, p).to(torch::kFloat32);
+    l = l + ((root - points_d_.select(1, p)) * m).pow(2).sum({1, 2});
+  }
+  return l;
 }
 
 void PaceController::replace(lf::diffusion::StepState& s) {
@@ -238,6 +237,8 @@ void PaceController::replace(lf::diffusion::StepState& s) {
 }
 
 void PaceController::after_model(lf::diffusion::StepState& s) {
+  if (!stats_.empty() && stats_.back().iteration == s.iteration && stats_.back().steered)
+    stats_.back().steer_loss_after = root_loss(s.x0).sum().item<double>();  // the model's x0 at the steered x_t
   const bool run = cfg_.opt_iters > 0 && (cfg_.opt_steps == "all" || in_window(s.k));
   if (!run) {
     last_x0_ = s.x0.detach();

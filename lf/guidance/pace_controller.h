@@ -63,6 +63,9 @@ class PaceController : public lf::diffusion::StepHook {
   void replace(lf::diffusion::StepState& s);
   /// Reconstruction guidance of the leaders' roots through s.denoise (lf/guidance/steer.h).
   void steer(lf::diffusion::StepState& s);
+  /// Σ squared root error (m²) of the leaders per sample: x0 (B, T, 524) normalised -> (B,), on
+  /// x0's device (to_device first); differentiable.
+  torch::Tensor root_loss(const torch::Tensor& x0) const;
   /// True for the steps that come after the window in sampling order (k below it).
   bool after_window(int64_t k) const;
   StepStats& stats_for(const lf::diffusion::StepState& s);

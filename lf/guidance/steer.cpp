@@ -36,11 +36,8 @@ SteerResult steer_through_network(const lf::diffusion::DenoiseFn& denoise, const
       step = step * (cap / n.clamp_min(cap)).view({B, 1, 1});
     }
     x = x - step.to(x.scalar_type());
-    const double ls = lv.sum().item<double>();
-    if (i == 0) r.loss_before = ls;
-    r.loss_after = ls;
+    if (i == 0) r.loss_before = lv.sum().item<double>();  // the call's only host synchronisation
   }
-  r.step_norm = iters > 0 ? (x - x_t).pow(2).sum({1, 2}).mean().sqrt().item<double>() : 0.0;
   r.x_t = x.detach();
   return r;
 }

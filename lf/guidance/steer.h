@@ -18,9 +18,7 @@ using X0Loss = std::function<torch::Tensor(const torch::Tensor& x0)>;
 
 struct SteerResult {
   torch::Tensor x_t;         ///< (B, T, F) the moved x_t (detached)
-  double loss_before = 0;    ///< batch sum of the loss at the input x_t
-  double loss_after = 0;     ///< batch sum at the last iteration's x_t (before its step: iters evaluations)
-  double step_norm = 0;      ///< RMS over the batch of the total move |x_t' - x_t| (normalised units)
+  double loss_before = 0;    ///< batch sum of the loss at the input x_t (0 when iters = 0)
 };
 
 /// `iters` Polyak steps on x_t: per sample b, x_t[b] -= rate · L_b / |g_b|² · g_b with g_b the

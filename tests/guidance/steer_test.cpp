@@ -7,27 +7,20 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
+#include <vector>
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
-#include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
-#include "lf/eval/control_metrics.h"
 #include "lf/guidance/chain.h"
 #include "lf/guidance/shapes.h"
 #include "lf/guidance/steer.h"
-#include "lf/io/checkpoint.h"
-#include "lf/model/intergen.h"
-#include "lf/motion/features.h"
-#include "lf/motion/normalizer.h"
 #include "tests/guidance/golden_sampling.h"
 #include "tests/support/testing.h"
 
 namespace lf::guidance {
 namespace {
 
-using lf::motion::kFeatDim;
 constexpr int64_t kFrames = test::kGoldenFrames;
 constexpr uint64_t kSeed = test::kGoldenSeed;
 
@@ -53,7 +46,8 @@ TEST(Steer, PolyakStepOnALinearDenoiserRemovesTheExpectedShare) {
   // Two iterations compound: (1 - r/2)^4.
   auto res2 = steer_through_network(fn, x, t, loss, r, 2, 0);
   EXPECT_NEAR(per_sample_sq(a * res2.x_t, c)[0].item<double>() / before, std::pow(1 - r / 2, 4), 1e-5);
-  EXPECT_NEAR(res2.loss_after, after, 1e-4 * before);           // the second iteration starts where the first ended
+  EXPECT_NEAR(res2.loss_before, res.loss_before, 1e-6 * before);  // both start at x
+  EXPECT_EQ(steer_through_network(fn, x, t, loss, r, 0, 0).loss_before, 0.0);  // no iteration: nothing evaluated
   EXPECT_THROW(steer_through_network(fn, x, t, loss, -0.1, 1, 0), lf::Error);
 }
 
@@ -66,7 +60,6 @@ TEST(Steer, TheCapBoundsTheStepsRmsPerEntry) {
   auto res = steer_through_network(fn, x, torch::zeros({1}, torch::kLong), loss, 1.0, 1, cap);
   const double rms = (res.x_t - x).pow(2).mean().sqrt().item<double>();
   EXPECT_NEAR(rms, cap, 1e-6);
-  EXPECT_NEAR(res.step_norm, cap * std::sqrt(20.0), 1e-5);
   // The direction is still the gradient's: x moved toward c.
   EXPECT_LT(per_sample_sq(res.x_t, c).item<double>(), per_sample_sq(x, c).item<double>());
 }
@@ -99,12 +92,16 @@ TEST_F(SteerGolden, TheNetworksOwnX0MeetsThePathWhenSteered) {
     std::printf("[steer] avg_err unsteered %.4f m  steered %.4f m\n", off, on);
     EXPECT_LT(on, 0.5 * off);
     int64_t n = 0;
+    double before = 0, after = 0;        // after: the model's own x0 at the steered x_t
     for (const auto& s : st) {
       if (!s.steered) continue;
       ++n;
       EXPECT_GT(s.steer_loss_before, 0);
+      before += s.steer_loss_before;
+      after += s.steer_loss_after;
     }
     EXPECT_EQ(n, 50);                    // k = 49 .. 0
+    EXPECT_LT(after, 0.5 * before);
     for (const auto& s : st0) EXPECT_FALSE(s.steered);
   }
 }
@@ -117,7 +114,7 @@ TEST_F(SteerGolden, SpreadStepsAndAMissingDenoiserAreHandled) {
   auto tr = circle(1.0, kFrames);
   PaceController pc(g.pace, make_targets({tr}, "1", 1), norm_, sched_.timestep_map, dcfg_.diffusion_steps);
   diffusion::StepState s;
-  s.k = 40;                              // inside steer_window {0.9, 0.3}
+  s.k = 10;                              // inside the default steer_window {0.5, 0.0} (t = 200)
   s.t = sched_.timestep_map[40];
   s.x_t = x_T_.clone();
   EXPECT_THROW(pc.before_model(s), lf::Error);  // no differentiable denoiser given
