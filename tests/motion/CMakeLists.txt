@@ -1,5 +1,5 @@
 lf_add_test(lf_motion_tests
-  SOURCES features_test.cpp preprocess_unit_test.cpp rotation_test.cpp skeleton_test.cpp
+  SOURCES bone_lengths_test.cpp features_test.cpp preprocess_unit_test.cpp rotation_test.cpp skeleton_test.cpp
   DEPS lf::motion
   LABELS unit)
 lf_add_test(lf_motion_golden_tests
