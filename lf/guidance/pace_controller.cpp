@@ -293,16 +293,28 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   if (cfg_.carry_edit) s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);  // keep the network's noise estimate
   s.x0 = x0;
   last_x0_ = x0;
-  // (2, 4) -> host: the step's only synchronisation.
-  auto sums = torch::stack({sums_before, error_sums(s.x0)}).to(torch::kCPU, torch::kFloat64);
-  auto a = sums.accessor<double, 2>();
-  auto mean = [](double num, double den) { return den > 0 ? num / den : 0.0; };
   auto& st = stats_for(s);
   st.optimised = true;
-  st.loss_before = mean(a[0][0], a[0][1]);
-  st.loss_after = mean(a[1][0], a[1][1]);
-  st.traj_err_before_m = mean(a[0][2], a[0][3]);
-  st.traj_err_after_m = mean(a[1][2], a[1][3]);
+  pending_.push_back({stats_.size() - 1, torch::stack({sums_before, error_sums(s.x0)})});  // (2, 4), read in stats()
+}
+
+const std::vector<StepStats>& PaceController::stats() const {
+  if (pending_.empty()) return stats_;
+  std::vector<torch::Tensor> all;
+  for (const auto& p : pending_) all.push_back(p.sums);
+  auto sums = torch::stack(all).to(torch::kCPU, torch::kFloat64);                // (N, 2, 4): one host read
+  auto a = sums.accessor<double, 3>();
+  auto mean = [](double num, double den) { return den > 0 ? num / den : 0.0; };
+  for (size_t i = 0; i < pending_.size(); ++i) {
+    auto& st = stats_[pending_[i].index];
+    const auto n = static_cast<int64_t>(i);
+    st.loss_before = mean(a[n][0][0], a[n][0][1]);
+    st.loss_after = mean(a[n][1][0], a[n][1][1]);
+    st.traj_err_before_m = mean(a[n][0][2], a[n][0][3]);
+    st.traj_err_after_m = mean(a[n][1][2], a[n][1][3]);
+  }
+  pending_.clear();
+  return stats_;
 }
 
 }  // namespace lf::guidance

@@ -53,8 +53,13 @@ class PaceController : public lf::diffusion::StepHook {
   void before_model(lf::diffusion::StepState& s) override;
   void after_model(lf::diffusion::StepState& s) override;
 
-  const std::vector<StepStats>& stats() const { return stats_; }
-  void clear_stats() { stats_.clear(); }
+  /// Per-step statistics. The optimised steps' error sums stay on the device until read here: one
+  /// host read for all of them, none inside the step loop.
+  const std::vector<StepStats>& stats() const;
+  void clear_stats() {
+    stats_.clear();
+    pending_.clear();
+  }
   const std::vector<bool>& window() const { return in_window_; }  ///< by respaced k
 
  private:
@@ -72,7 +77,7 @@ class PaceController : public lf::diffusion::StepHook {
   /// Copies the normaliser and the targets to device d (once per device).
   void to_device(torch::Device d);
   /// On x0's device, (4): Σ squared root error (m²), constrained entries, Σ root distance (m),
-  /// constrained frames — read on the host once per step (one synchronisation).
+  /// constrained frames; kept on the device (pending_) until stats() reads them.
   torch::Tensor error_sums(const torch::Tensor& x0) const;
   /// The skeleton term's edit of one leader: feat (B, T, 262) denormalised -> (B, T, 262) change
   /// (metres; positions only, toward the sample's median bone lengths by bone_weight).
@@ -94,7 +99,12 @@ class PaceController : public lf::diffusion::StepHook {
   bool rigid_ = true;
   torch::Generator gen_;
   torch::Tensor last_x0_;  ///< (B, T, 524) normalised x0 of the previous step (rigid noised reference)
-  std::vector<StepStats> stats_;
+  struct PendingSums {
+    size_t index;        ///< into stats_
+    torch::Tensor sums;  ///< (2, 4) error_sums before / after the step's edit, on the device
+  };
+  mutable std::vector<StepStats> stats_;
+  mutable std::vector<PendingSums> pending_;
 };
 
 }  // namespace lf::guidance
