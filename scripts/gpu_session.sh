@@ -54,13 +54,18 @@ echo "== trained; t=$(el)"
 [ "$BENCH" = 1 ] || exit 0
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)"
-qbench() {  # qbench MD FLAGS...
+qbench() {  # qbench MD FLAGS...   (QB_TIMEOUT seconds, default 45)
   local md=$1; shift
-  timeout 45 "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
+  timeout "${QB_TIMEOUT:-45}" "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
     --sample-steps 50 --iters 3 --markdown "$OUT/$md" "$@" | tee -a "$OUT/bench.jsonl"
   [ -f "$OUT/$md" ] && cat "$OUT/$md"
 }
 qbench bench_fast.md --samples 5 --precision fast --attention fused --cuda-graph 1 --variants unguided,both --breakdown 1
 echo "== t=$(el)"
 qbench bench_exact.md --samples 5 --precision exact --tf32 1 --attention fused --cuda-graph 1 --variants unguided,both
+echo "== t=$(el)"
+# Batch 64: --samples counts timed runs of the whole batch (3 + a warm-up); its table is appended
+# to bench_fast.md (the files that come back are few).
+QB_TIMEOUT=120 qbench bench_b64.md --batch 64 --samples 3 --iters 1 --precision fast --attention fused --cuda-graph 1 --variants unguided,both
+[ -f "$OUT/bench_b64.md" ] && { cat "$OUT/bench_b64.md" >> "$OUT/bench_fast.md"; rm -f "$OUT/bench_b64.md"; }
 echo "== t=$(el)"
