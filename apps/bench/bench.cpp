@@ -22,6 +22,7 @@
 #include <cstdlib>
 #include <map>
 #include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -224,6 +225,7 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> variants;
     const lf::GraphStatus* adapter_graph = nullptr;  // process-wide graphs: they outlive the chains
+    std::set<const lf::GraphStatus*> pace_graphs;     // one per flag combination of the x0 edit
     if (f.sample_steps > 0) {
       variants = lf::split(f.variants, ",");
       lf::diffusion::DiffusionConfig dc;
@@ -257,6 +259,8 @@ int main(int argc, char** argv) {
         if (collisions)
           for (const auto& st : chain.stats()) *collisions += st.collision_frames_before;
         if (chain.adapter() && chain.adapter()->graph_status()) adapter_graph = chain.adapter()->graph_status();
+        if (chain.pace())
+          for (const auto& g : chain.pace()->graph_statuses()) pace_graphs.insert(g.get());
         return tm.seconds();
       };
       auto vj = lf::io::Json::object();
@@ -301,6 +305,17 @@ int main(int argc, char** argv) {
     if (adapter_graph) {
       j.set("adapter_graph", fmt::format("{} captures, {} replays{}", adapter_graph->captures, adapter_graph->replays,
                                          adapter_graph->failure.empty() ? "" : ", capture failed: " + adapter_graph->failure));
+    }
+    if (!pace_graphs.empty()) {
+      int64_t captures = 0, replays = 0;
+      std::string failure;
+      for (const auto* g : pace_graphs) {
+        captures += g->captures;
+        replays += g->replays;
+        if (failure.empty()) failure = g->failure;
+      }
+      j.set("pace_graph", fmt::format("{} graphs, {} captures, {} replays{}", pace_graphs.size(), captures, replays,
+                                      failure.empty() ? "" : ", capture failed: " + failure));
     }
     std::printf("%s\n", j.dump(-1).c_str());
     if (!f.markdown.empty() && !variants.empty()) lf::io::write_file_atomic(f.markdown, markdown_table(f, j, variants));

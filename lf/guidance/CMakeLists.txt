@@ -9,6 +9,7 @@ lf_add_library(guidance
     ksa_losses.cpp
     ksa_objective.cpp
     pace_controller.cpp
+    pace_edit.cpp
     shapes.cpp
     steer.cpp
     trajectory.cpp

@@ -100,6 +100,9 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"fraction of the root loss a steering step removes to first order (a Polyak step per sample)", lf::Range{0, 1}});
   v.field("steer_max_step", steer_max_step,
           {"cap of a steering step: RMS change per x_t entry in normalised units (0 = no cap)", lf::Range{0, 100}});
+  v.field("cuda_graph", cuda_graph,
+          {"CUDA: replay each step's x0 edit (offset, skeleton and floor terms, error sums) from one captured graph "
+           "(same numbers, one launch instead of a few hundred)"});
 }
 
 void PaceControllerConfig::validate() const {

@@ -44,6 +44,7 @@ struct PaceControllerConfig : lf::Config {
   int64_t steer_iters = 0;                 ///< gradient steps on x_t through the network per steered step (0 = off)
   double steer_rate = 1.0;                 ///< fraction of the root loss each step removes to first order (Polyak step)
   double steer_max_step = 0.05;            ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
+  bool cuda_graph = true;                  ///< CUDA: each step's x0 edit replays one captured graph (pace_edit.h)
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };

@@ -1,15 +1,15 @@
 #include "lf/guidance/pace_controller.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
+#include "lf/guidance/pace_edit.h"
 #include "lf/guidance/steer.h"
-#include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
-#include "lf/motion/temporal.h"
 
 namespace lf::guidance {
 namespace {
@@ -113,19 +113,6 @@ void PaceController::to_device(torch::Device d) {
   device_ = d;
 }
 
-torch::Tensor PaceController::error_sums(const torch::Tensor& x0) const {
-  auto sums = torch::zeros({4}, x0.options().dtype(torch::kFloat32));                  // (4)
-  for (int64_t p : leaders_) {
-    auto root = norm_d_->denormalize(person(x0, p)).narrow(-1, 0, kCoords);           // (B, T, 3)
-    auto tgt = points_d_.select(1, p);
-    auto m = mask_d_.select(1, p).to(torch::kFloat32);
-    auto e = torch::where(m > 0, root - tgt, torch::zeros_like(tgt));
-    auto fm = m.amax(-1);                                                             // (B, T)
-    sums = sums + torch::stack({e.pow(2).sum(), m.sum(), (e.pow(2).sum(-1).sqrt() * fm).sum(), fm.sum()});
-  }
-  return sums;
-}
-
 torch::Tensor pace_loss(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
                         const torch::Tensor& mask) {
   return ((root + off - tgt) * mask).pow(2).sum();
@@ -134,29 +121,6 @@ torch::Tensor pace_loss(const torch::Tensor& root, const torch::Tensor& off, con
 torch::Tensor pace_loss_grad(const torch::Tensor& root, const torch::Tensor& off, const torch::Tensor& tgt,
                              const torch::Tensor& mask) {
   return 2 * ((root + off - tgt) * mask) * mask;
-}
-
-torch::Tensor PaceController::skeleton_delta(const torch::Tensor& feat) const {
-  // The leader's own bones (median over frames): the root is steered, the limbs keep their lengths.
-  // Positions only: the per-frame corrections fed through the velocity channels (std ~1 cm/frame)
-  // made the update diverge on the built-in model (bone-length std 24 cm; docs/guidance.md).
-  auto pos = lf::motion::positions(feat);                                         // (B, T, 22, 3)
-  auto ref = std::get<0>(lf::motion::tree_bone_lengths(pos).median(1, /*keepdim=*/true));  // (B, 1, 21)
-  auto d = (lf::motion::fix_bone_lengths(pos, ref) - pos) * cfg_.bone_weight;      // (B, T, 22, 3)
-  auto delta = torch::zeros_like(feat);                                           // (B, T, 262)
-  lf::motion::positions(delta).copy_(d);
-  return delta;
-}
-
-torch::Tensor PaceController::floor_delta(const torch::Tensor& feat, bool edit_velocity) const {
-  // A vertical offset per frame (smoothed like the path offset) that brings the lowest foot joint to
-  // the floor, y = 0: a walking body has a foot on the ground in every frame.
-  auto lowest = lf::motion::lowest_foot_height(lf::motion::positions(feat));       // (B, T)
-  auto dy = lf::motion::gaussian_filter(-lowest * cfg_.floor_weight, cfg_.smooth_sigma, 1);  // (B, T)
-  auto off = torch::stack({torch::zeros_like(dy), dy, torch::zeros_like(dy)}, -1);  // (B, T, 3)
-  auto delta = offset_delta(off, /*rigid=*/true);                                // (B, T, 262)
-  if (!edit_velocity) lf::motion::velocities(delta).zero_();
-  return delta;
 }
 
 void PaceController::before_model(lf::diffusion::StepState& s) {
@@ -246,56 +210,32 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   }
   const auto dev = s.x0.device();
   to_device(dev);
-  const auto& norm = *norm_d_;
-  auto std_all = norm.std().to(torch::kFloat32);                                  // (262)
-  auto sums_before = error_sums(s.x0);                                            // (4)
-  auto x0 = s.x0.clone();                                                         // (B, T, 524)
   // edit_velocity final: velocities follow the edits only on the returned x0 (k = 0); on the
   // random-weight golden model per-frame offsets of metres fed back through the velocity
   // channels make the DDIM update diverge. Smooth offsets of a trained model can edit them always.
-  const bool edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
-  for (int64_t p : leaders_) {
-    auto xl = person(x0, p);                                                      // (B, T, 262) view
-    auto root = norm.denormalize(xl).narrow(-1, 0, kCoords).detach();             // (B, T, 3)
-    auto tgt = points_d_.select(1, p);
-    auto mf = mask_d_.select(1, p).to(torch::kFloat32);
-    torch::Tensor off_final;
-    if (cfg_.optimizer == "sgd") {
-      // SGD on the quadratic loss in closed form: each iteration scales the residual (root + off -
-      // target) of a constrained coordinate by (1 - 2 lr), so n iterations from off = 0 give
-      // off = -(1 - (1 - 2 lr)^n) (root - target) there and 0 elsewhere (the loop's result, no loop).
-      const double keep = std::pow(1.0 - 2.0 * cfg_.opt_lr, static_cast<double>(cfg_.opt_iters));
-      off_final = (tgt - root) * mf * (1.0 - keep);                                // (B, T, 3)
-    } else {
-      // The loss is quadratic: its gradient is fed to the optimiser directly, no graph per iteration.
-      torch::NoGradGuard no_grad;
-      auto off = torch::zeros_like(root).requires_grad_(true);                   // (B, T, 3) metres
-      torch::optim::Adam opt(std::vector<torch::Tensor>{off}, torch::optim::AdamOptions(cfg_.opt_lr));
-      for (int64_t i = 0; i < cfg_.opt_iters; ++i) {
-        off.mutable_grad() = pace_loss_grad(root, off, tgt, mf);
-        opt.step();
-      }
-      off_final = off.detach();
-    }
-    // A smooth offset over frames (normalised: a lone constrained frame keeps its correction),
-    // scaled down after the window so that the network's own late x0 is kept.
-    auto frame_w = mf.amax(-1, true);                                              // (B, T, 1)
-    auto off = lf::motion::masked_gaussian_filter(off_final * mf, frame_w, cfg_.smooth_sigma, 1);  // (B, T, 3)
-    if (after_window(s.k)) off = off * cfg_.late_scale;
-    auto delta = offset_delta(off, rigid_);
-    if (rigid_ && !edit_velocity) lf::motion::velocities(delta).zero_();
-    xl.add_(delta / std_all);
-    if (s.k >= cfg_.body_min_step) {
-      if (cfg_.bone_weight > 0) xl.add_(skeleton_delta(norm.denormalize(xl)) / std_all);
-      if (cfg_.floor_weight > 0) xl.add_(floor_delta(norm.denormalize(xl), edit_velocity) / std_all);
-    }
+  PaceEditFlags flags;
+  flags.late = after_window(s.k);
+  flags.edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
+  flags.body = s.k >= cfg_.body_min_step;
+  // Filled on the device: a host-to-device copy would wait for the stream.
+  auto sqrt_abar = torch::full({1}, std::sqrt(s.alpha_bar), torch::TensorOptions().dtype(torch::kFloat32).device(dev));
+  const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};
+  TensorList out;
+  if (cfg_.cuda_graph && dev.is_cuda()) {
+    std::shared_ptr<GraphStatus> status;
+    auto fn = graphed_pace_edit(cfg_, leaders_, flags, dev, status);
+    if (std::find(graph_statuses_.begin(), graph_statuses_.end(), status) == graph_statuses_.end())
+      graph_statuses_.push_back(status);
+    out = fn(in);
+  } else {
+    out = pace_edit(cfg_, leaders_, flags, in);
   }
-  if (cfg_.carry_edit) s.x_t = s.x_t + (x0 - s.x0) * std::sqrt(s.alpha_bar);  // keep the network's noise estimate
-  s.x0 = x0;
-  last_x0_ = x0;
+  s.x0 = out[0];
+  s.x_t = out[1];
+  last_x0_ = out[0];
   auto& st = stats_for(s);
   st.optimised = true;
-  pending_.push_back({stats_.size() - 1, torch::stack({sums_before, error_sums(s.x0)})});  // (2, 4), read in stats()
+  pending_.push_back({stats_.size() - 1, out[2]});  // (2, 4) error sums, read in stats()
 }
 
 const std::vector<StepStats>& PaceController::stats() const {

@@ -10,9 +10,11 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "lf/core/cuda_graph.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/guidance/config.h"
 #include "lf/motion/normalizer.h"
@@ -61,6 +63,9 @@ class PaceController : public lf::diffusion::StepHook {
     pending_.clear();
   }
   const std::vector<bool>& window() const { return in_window_; }  ///< by respaced k
+  /// The graph statuses of the CUDA-graphed x0 edits this controller used (pace_edit.h: one graph
+  /// per flag combination, shared process-wide); empty off CUDA or with cuda_graph off.
+  const std::vector<std::shared_ptr<GraphStatus>>& graph_statuses() const { return graph_statuses_; }
 
  private:
   bool in_window(int64_t k) const;
@@ -76,16 +81,6 @@ class PaceController : public lf::diffusion::StepHook {
   StepStats& stats_for(const lf::diffusion::StepState& s);
   /// Copies the normaliser and the targets to device d (once per device).
   void to_device(torch::Device d);
-  /// On x0's device, (4): Σ squared root error (m²), constrained entries, Σ root distance (m),
-  /// constrained frames; kept on the device (pending_) until stats() reads them.
-  torch::Tensor error_sums(const torch::Tensor& x0) const;
-  /// The skeleton term's edit of one leader: feat (B, T, 262) denormalised -> (B, T, 262) change
-  /// (metres; positions only, toward the sample's median bone lengths by bone_weight).
-  torch::Tensor skeleton_delta(const torch::Tensor& feat) const;
-  /// The floor term's edit: feat (B, T, 262) denormalised -> (B, T, 262) rigid vertical offset
-  /// moving the lowest foot joint toward y = 0 by floor_weight (velocities too if edit_velocity).
-  torch::Tensor floor_delta(const torch::Tensor& feat, bool edit_velocity) const;
-
   std::optional<torch::Device> device_;   ///< where norm_d_ / points_d_ / mask_d_ live
   std::optional<lf::motion::Normalizer> norm_d_;
   torch::Tensor points_d_, mask_d_;       ///< targets_ on device_: (B, 2, T, 3) float32 / bool
@@ -105,6 +100,7 @@ class PaceController : public lf::diffusion::StepHook {
   };
   mutable std::vector<StepStats> stats_;
   mutable std::vector<PendingSums> pending_;
+  std::vector<std::shared_ptr<GraphStatus>> graph_statuses_;  ///< of the shared graphed x0 edits (CUDA)
 };
 
 }  // namespace lf::guidance

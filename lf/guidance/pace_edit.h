@@ -1,0 +1,42 @@
+// lf/guidance/pace_edit.h — the Pace Controller's x0 edit of one denoising step (after the model
+// call: the optimised root offset, smoothed and scaled, the skeleton and floor terms, the edit
+// carried into x_t, the error sums before and after) as a function of tensors only, reading nothing
+// back on the host. On CUDA it is replayed from one captured graph per flag combination and step
+// shape (lf/core/cuda_graph.h), shared by every Pace Controller of the process, instead of
+// launching its few hundred small kernels one by one at every step.
+#pragma once
+
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "lf/core/cuda_graph.h"
+#include "lf/guidance/config.h"
+
+namespace lf::guidance {
+
+/// What changes between the steps of one sample; each combination is its own graph.
+struct PaceEditFlags {
+  bool late = false;          ///< a step after the window: the offset is scaled by late_scale
+  bool edit_velocity = true;  ///< rigid mode: the velocity channels follow the offset
+  bool body = true;           ///< k >= body_min_step: the skeleton and floor terms run
+};
+
+/// One step's x0 edit of the leaders (cfg, leaders as leader_persons()).
+/// in:  x0 (B, T, 524) normalised, x_t (B, T, 524), sqrt_abar (1) float32, points (B, 2, T, 3)
+///      float32 metres, mask (B, 2, T, 3) bool, mean (262), std (262); all on one device.
+/// out: x0 edited (B, T, 524); x_t (B, T, 524), moved by sqrt_abar × the edit when cfg.carry_edit;
+///      sums (2, 4) float32, error_sums before / after the edit: Σ squared root error (m²),
+///      constrained entries, Σ root distance (m), constrained frames.
+TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
+                     const TensorList& in);
+
+/// pace_edit graphed on CUDA (eager elsewhere), one per (config, leaders, flags, device) in the
+/// process; `status` is set to its graph status.
+TensorListFn graphed_pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
+                               const PaceEditFlags& flags, const torch::Device& device,
+                               std::shared_ptr<GraphStatus>& status);
+
+}  // namespace lf::guidance

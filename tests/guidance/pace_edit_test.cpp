@@ -1,0 +1,130 @@
+// tests/guidance/pace_edit_test.cpp — the Pace Controller's per-step x0 edit as a tensor function
+// (lf/guidance/pace_edit.h): what each flag and term does to a leader placed off its path, and on
+// CUDA that the graphed edit gives the eager numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lf/core/cuda_graph.h"
+#include "lf/guidance/pace_controller.h"
+#include "lf/guidance/pace_edit.h"
+#include "lf/io/npy.h"
+#include "lf/motion/features.h"
+#include "lf/motion/normalizer.h"
+#include "tests/support/testing.h"
+
+namespace lf::guidance {
+namespace {
+
+using lf::motion::kFeatDim;
+constexpr int64_t kFrames = 40;
+constexpr double kOffM = 0.3;      // the leader's root is this far (x) from its path in every frame
+constexpr double kSqrtAbar = 0.6;
+
+struct Case {
+  lf::motion::Normalizer norm = lf::motion::Normalizer::from_files(
+      lf::test::shared_path("golden/intergen-tiny/global_mean.npy"), lf::test::shared_path("golden/intergen-tiny/global_std.npy"));
+  torch::Tensor x0, x_t, points, mask;
+  Case() {
+    auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+    x0 = norm.normalize(lf::motion::join_pair(lead, lead)).unsqueeze(0);          // (1, T, 524)
+    x_t = torch::randn_like(x0);
+    auto root = lead.narrow(-1, 0, 3).clone();                                    // (T, 3)
+    root.select(-1, 0).add_(kOffM);
+    points = torch::stack({root, root}).unsqueeze(0);                             // (1, 2, T, 3)
+    mask = torch::zeros_like(points, torch::kBool);
+    mask.select(1, 0).fill_(true);                                                // person 1 leads
+  }
+  TensorList inputs(const torch::Device& d = torch::kCPU) const {
+    return {x0.to(d), x_t.to(d), torch::full({1}, kSqrtAbar, torch::TensorOptions().device(d)), points.to(d), mask.to(d),
+            norm.mean().to(d), norm.std().to(d)};
+  }
+  torch::Tensor leader(const torch::Tensor& x) const { return norm.denormalize(x.narrow(-1, 0, kFeatDim)); }  // (1, T, 262)
+};
+
+PaceControllerConfig plain() {  // the offset alone: no smoothing, no body terms
+  PaceControllerConfig c;
+  c.smooth_sigma = 0;
+  c.bone_weight = 0;
+  c.floor_weight = 0;
+  return c;
+}
+
+TEST(PaceEdit, TheOffsetMovesTheWholeLeaderOntoThePathAndCarriesIntoXt) {
+  Case k;
+  auto cfg = plain();
+  const auto out = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs());
+  // SGD lr 0.4 x 10 leaves (1 - 0.8)^10 of the residual: the root lands on the path ...
+  const double keep = std::pow(1.0 - 2.0 * cfg.opt_lr, static_cast<double>(cfg.opt_iters));
+  auto moved = lf::motion::positions(k.leader(out[0])) - lf::motion::positions(k.leader(k.x0));  // (1, T, 22, 3)
+  EXPECT_NEAR(moved.select(-1, 0).mean().item<double>(), kOffM * (1 - keep), 1e-5);     // ... every joint with it (rigid)
+  EXPECT_LT((moved.select(-1, 0) - moved.select(-1, 0).mean()).abs().max().item<double>(), 1e-5);
+  EXPECT_LT(moved.narrow(-1, 1, 2).abs().max().item<double>(), 1e-5);
+  // ... the follower is untouched, the error sums fall from 0.3 m to ~0 ...
+  EXPECT_TRUE(torch::equal(out[0].narrow(-1, kFeatDim, kFeatDim), k.x0.narrow(-1, kFeatDim, kFeatDim)));
+  auto sums = out[2];                                                               // (2, 4)
+  EXPECT_NEAR(sums[0][2].item<double>() / sums[0][3].item<double>(), kOffM, 1e-5);
+  EXPECT_LT(sums[1][2].item<double>() / sums[1][3].item<double>(), 1e-4);
+  // ... and x_t moves by sqrt(abar) times the edit; without carry_edit it stays.
+  EXPECT_LT((out[1] - (k.x_t + (out[0] - k.x0) * kSqrtAbar)).abs().max().item<double>(), 1e-6);
+  cfg.carry_edit = false;
+  EXPECT_TRUE(torch::equal(pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs())[1], k.x_t));
+}
+
+TEST(PaceEdit, TheFlagsScaleTheLateOffsetKeepVelocitiesAndGateTheBodyTerms) {
+  Case k;
+  auto cfg = plain();
+  cfg.late_scale = 0.25;
+  auto root_x = [&](const torch::Tensor& x) { return k.leader(x).select(-1, 0).mean().item<double>(); };
+  const auto full = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs())[0];
+  PaceEditFlags late;
+  late.late = true;
+  const auto scaled = pace_edit(cfg, {0}, late, k.inputs())[0];
+  EXPECT_NEAR(root_x(scaled) - root_x(k.x0), 0.25 * (root_x(full) - root_x(k.x0)), 1e-5);
+  // A constant offset changes no velocity; a ramp does, unless edit_velocity is off.
+  auto vel = [&](const torch::Tensor& x) { return lf::motion::velocities(k.leader(x)); };
+  auto ramp = k;
+  ramp.points = k.points.clone();  // Case copies share tensors
+  ramp.points.select(1, 0).select(-1, 0).add_(torch::linspace(0, 0.5, kFrames));
+  const auto with_vel = pace_edit(cfg, {0}, PaceEditFlags{}, ramp.inputs())[0];
+  PaceEditFlags no_vel;
+  no_vel.edit_velocity = false;
+  const auto without = pace_edit(cfg, {0}, no_vel, ramp.inputs())[0];
+  EXPECT_GT((vel(with_vel) - vel(k.x0)).abs().max().item<double>(), 1e-3);
+  EXPECT_LT((vel(without) - vel(k.x0)).abs().max().item<double>(), 1e-5);
+  // The skeleton and floor terms act only with flags.body.
+  cfg.bone_weight = 0.5;
+  cfg.floor_weight = 0.25;
+  PaceEditFlags no_body;
+  no_body.body = false;
+  const auto gated = pace_edit(cfg, {0}, no_body, k.inputs())[0];
+  const auto body = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs())[0];
+  EXPECT_LT((gated - full).abs().max().item<double>(), 1e-6);
+  EXPECT_GT((body - full).abs().max().item<double>(), 1e-3);
+}
+
+TEST(PaceEdit, OnCudaTheGraphedEditGivesTheEagerNumbers) {
+  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  Case k;
+  const torch::Device cuda(torch::kCUDA, 0);
+  PaceControllerConfig cfg;  // the defaults: smoothing, skeleton and floor terms
+  const auto cpu = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs());
+  const auto eager = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs(cuda));
+  std::shared_ptr<GraphStatus> status;
+  auto fn = graphed_pace_edit(cfg, {0}, PaceEditFlags{}, cuda, status);
+  for (int pass = 0; pass < 3; ++pass) {  // capture, then replays
+    const auto g = fn(k.inputs(cuda));
+    for (size_t i = 0; i < g.size(); ++i)
+      EXPECT_LT((g[i] - eager[i]).abs().max().item<double>(), 1e-5) << "output " << i << ", pass " << pass;
+  }
+  ASSERT_NE(status, nullptr);
+  if (lf::cuda_graphs_built()) {
+    EXPECT_TRUE(status->failure.empty()) << status->failure;
+    EXPECT_GE(status->replays, 2);
+  }
+  for (size_t i = 0; i < cpu.size(); ++i)  // CUDA = CPU up to float32 summation order
+    EXPECT_LT((eager[i].cpu() - cpu[i]).abs().max().item<double>(), 1e-3) << "output " << i;
+}
+
+}  // namespace
+}  // namespace lf::guidance
