@@ -1,6 +1,8 @@
 #include "lf/core/cuda_graph.h"
 
 #include <map>
+#include <mutex>
+#include <utility>
 
 #if defined(LF_HAVE_CUDA_GRAPH) && LF_HAVE_CUDA_GRAPH
 #include <ATen/cuda/CUDAGraph.h>
@@ -103,6 +105,21 @@ TensorListFn graphed(TensorListFn f, std::shared_ptr<GraphStatus> status) {
 #else
 TensorListFn graphed(TensorListFn f, std::shared_ptr<GraphStatus>) { return f; }
 #endif
+
+TensorListFn shared_graphed(const std::string& key, const std::function<TensorListFn()>& make,
+                            std::shared_ptr<GraphStatus>& status) {
+  static std::mutex mu;
+  // Never destroyed: the graphs hold CUDA memory that must not be freed after CUDA's teardown.
+  static auto* cache = new std::map<std::string, std::pair<TensorListFn, std::shared_ptr<GraphStatus>>>();
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache->find(key);
+  if (it == cache->end()) {
+    auto st = std::make_shared<GraphStatus>();
+    it = cache->emplace(key, std::make_pair(graphed(make(), st), st)).first;
+  }
+  status = it->second.second;
+  return it->second.first;
+}
 
 int64_t cuda_peak_bytes(int device_index) {
 #if defined(LF_HAVE_CUDA_MEMSTATS) && LF_HAVE_CUDA_MEMSTATS

@@ -38,6 +38,12 @@ bool cuda_graphs_built();
 /// tensors (clones of the graph's outputs). `status` (optional) is updated as it runs.
 TensorListFn graphed(TensorListFn f, std::shared_ptr<GraphStatus> status = nullptr);
 
+/// graphed(make()) shared by the whole process under `key` (made on the first call with it): hooks
+/// built per sample reuse one capture. `status` is set to that function's status. The functions
+/// are never destroyed (their graphs hold CUDA memory that must outlive no CUDA teardown).
+TensorListFn shared_graphed(const std::string& key, const std::function<TensorListFn()>& make,
+                            std::shared_ptr<GraphStatus>& status);
+
 /// Peak CUDA memory allocated on the device since the last reset, in bytes (-1 where the build
 /// has no CUDA allocator statistics).
 int64_t cuda_peak_bytes(int device_index);

@@ -87,19 +87,9 @@ TensorListFn graphed_optimiser(const AdapterConfig& cfg, const motion::CapsuleSe
                                std::shared_ptr<GraphStatus>& status) {
   // Every field of the config (its YAML form, so a field added later is part of the key) and the device.
   AdapterConfig fields = cfg;
-  const std::string key = lf::io::to_yaml(fields) + caps.radius_sum.device().str();
-  static std::mutex mu;
-  // Never destroyed: the graphs hold CUDA memory that must not be freed after CUDA's teardown.
-  static auto* cache = new std::map<std::string, std::pair<TensorListFn, std::shared_ptr<GraphStatus>>>();
-  std::lock_guard<std::mutex> lock(mu);
-  auto it = cache->find(key);
-  if (it == cache->end()) {
-    auto st = std::make_shared<GraphStatus>();
-    TensorListFn f = [cfg, caps](const TensorList& x) { return optimise(cfg, caps, x); };
-    it = cache->emplace(key, std::make_pair(graphed(std::move(f), st), st)).first;
-  }
-  status = it->second.second;
-  return it->second.first;
+  const std::string key = "adapter " + lf::io::to_yaml(fields) + caps.radius_sum.device().str();
+  return shared_graphed(key, [&] { return TensorListFn([cfg, caps](const TensorList& x) { return optimise(cfg, caps, x); }); },
+                        status);
 }
 
 }  // namespace

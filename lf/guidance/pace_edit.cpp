@@ -3,8 +3,6 @@
 #include "lf/guidance/pace_edit.h"
 
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <string>
 #include <utility>
 
@@ -138,21 +136,12 @@ TensorListFn graphed_pace_edit(const PaceControllerConfig& cfg, const std::vecto
   // Every field of the config (its YAML form, so a field added later is part of the key), the
   // leaders, the flags and the device.
   PaceControllerConfig fields = cfg;
-  std::string key = lf::io::to_yaml(fields) + device.str();
+  std::string key = "pace " + lf::io::to_yaml(fields) + device.str();
   for (int64_t p : leaders) key += " leader" + std::to_string(p);
   key += std::string(flags.late ? " late" : "") + (flags.edit_velocity ? " vel" : "") + (flags.body ? " body" : "");
-  static std::mutex mu;
-  // Never destroyed: the graphs hold CUDA memory that must not be freed after CUDA's teardown.
-  static auto* cache = new std::map<std::string, std::pair<TensorListFn, std::shared_ptr<GraphStatus>>>();
-  std::lock_guard<std::mutex> lock(mu);
-  auto it = cache->find(key);
-  if (it == cache->end()) {
-    auto st = std::make_shared<GraphStatus>();
-    TensorListFn f = [cfg, leaders, flags](const TensorList& x) { return pace_edit(cfg, leaders, flags, x); };
-    it = cache->emplace(key, std::make_pair(graphed(std::move(f), st), st)).first;
-  }
-  status = it->second.second;
-  return it->second.first;
+  return shared_graphed(key, [&] {
+    return TensorListFn([cfg, leaders, flags](const TensorList& x) { return pace_edit(cfg, leaders, flags, x); });
+  }, status);
 }
 
 }  // namespace lf::guidance
