@@ -3,13 +3,13 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 55 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5); results
+# About 60 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6); results
 # under OUT.
 #   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
 # CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
 # a candidate from lf train; OUT defaults to out/eval_builtin; TABLES picks some of heldout
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-# walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full.
+# walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -18,17 +18,22 @@ OUT="${2:-out/eval_builtin}"
 shift $(( $# > 2 ? 2 : $# ))
 TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-  walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full)
+  walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
-# config_for SRC: SRC itself, or a copy in $OUT/configs whose overrides also name CHECKPOINT.
+# LF_MODEL_SETS: the candidate's sizes where they differ from configs/generate/builtin.yaml, e.g.
+#   LF_MODEL_SETS="model.num_layers=4 model.latent_dim=192 model.ff_size=384" (the GPU recipe)
+# config_for SRC: SRC itself, or a copy in $OUT/configs whose overrides also name CHECKPOINT (and
+# LF_MODEL_SETS).
 config_for() {
-  local src=$1 dst="$OUT/configs/$(basename "$1")"
+  local src=$1 dst="$OUT/configs/$(basename "$1")" lines
   [ -z "$CKPT" ] && { echo "$src"; return; }
+  lines="  - assets.checkpoint=$CKPT"
+  for s in ${LF_MODEL_SETS:-}; do lines="$lines\n  - $s"; done
   if grep -q '^set:' "$src"; then
-    sed "s|^set:|set:\n  - assets.checkpoint=$CKPT|" "$src" > "$dst"
+    sed "s|^set:|set:\n$lines|" "$src" > "$dst"
   else
-    { cat "$src"; printf 'set:\n  - assets.checkpoint=%s\n' "$CKPT"; } > "$dst"
+    { cat "$src"; printf "set:\n$lines\n"; } > "$dst"
   fi
   echo "$dst"
 }
