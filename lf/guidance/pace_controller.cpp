@@ -1,6 +1,5 @@
 #include "lf/guidance/pace_controller.h"
 
-#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -107,6 +106,7 @@ StepStats& PaceController::stats_for(const lf::diffusion::StepState& s) {
 
 void PaceController::to_device(torch::Device d) {
   if (device_ && *device_ == d) return;
+  graphed_edits_.clear();  // graphs are per device
   norm_d_ = norm_.to(d);
   points_d_ = targets_.points.to(d);
   mask_d_ = targets_.mask.to(d);
@@ -222,11 +222,15 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};
   TensorList out;
   if (cfg_.cuda_graph && dev.is_cuda()) {
-    std::shared_ptr<GraphStatus> status;
-    auto fn = graphed_pace_edit(cfg_, leaders_, flags, dev, status);
-    if (std::find(graph_statuses_.begin(), graph_statuses_.end(), status) == graph_statuses_.end())
+    // Looked up once per flag combination (the process-wide key is the config's YAML form).
+    const int bits = (flags.late ? 1 : 0) | (flags.edit_velocity ? 2 : 0) | (flags.body ? 4 : 0);
+    auto it = graphed_edits_.find(bits);
+    if (it == graphed_edits_.end()) {
+      std::shared_ptr<GraphStatus> status;
+      it = graphed_edits_.emplace(bits, graphed_pace_edit(cfg_, leaders_, flags, dev, status)).first;
       graph_statuses_.push_back(status);
-    out = fn(in);
+    }
+    out = it->second(in);
   } else {
     out = pace_edit(cfg_, leaders_, flags, in);
   }

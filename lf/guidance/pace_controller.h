@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -101,6 +102,7 @@ class PaceController : public lf::diffusion::StepHook {
   mutable std::vector<StepStats> stats_;
   mutable std::vector<PendingSums> pending_;
   std::vector<std::shared_ptr<GraphStatus>> graph_statuses_;  ///< of the shared graphed x0 edits (CUDA)
+  std::map<int, TensorListFn> graphed_edits_;  ///< by PaceEditFlags bits, on device_ (CUDA)
 };
 
 }  // namespace lf::guidance
