@@ -118,28 +118,47 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
   LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
   to_device(x0.device(), x0.scalar_type());
   const auto& norm = *norm_d_;
+  auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim))).detach();  // (B, T, 22, 3)
+  auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim))).detach();
+  auto pen = motion::penetration(ja, jb, *caps_d_);
+  AdapterResult r;
+  r.collision_frames_before = pen.colliding.sum().item<int64_t>();                // synchronises once
+  if (r.collision_frames_before == 0) {
+    if (result) *result = r;
+    return x0.clone();
+  }
+  auto [out, summary] = finish(x0, ja, jb, pen, edit_velocity);
+  auto h = summary.to(torch::kCPU);                                              // the second and last read
+  auto a = h.accessor<double, 1>();
+  r.collision_frames_after = static_cast<int64_t>(std::lround(a[1]));
+  r.loss_before = a[2];
+  r.loss_after = a[3];
+  if (result) *result = r;
+  return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> Adapter::adapt_on_device(const torch::Tensor& x0, bool edit_velocity) const {
+  LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
+  to_device(x0.device(), x0.scalar_type());
+  const auto& norm = *norm_d_;
+  auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim))).detach();  // (B, T, 22, 3)
+  auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim))).detach();
+  return finish(x0, ja, jb, motion::penetration(ja, jb, *caps_d_), edit_velocity);
+}
+
+std::pair<torch::Tensor, torch::Tensor> Adapter::finish(const torch::Tensor& x0, const torch::Tensor& ja,
+                                                        const torch::Tensor& jb, const motion::Penetration& pen,
+                                                        bool edit_velocity) const {
+  const auto& norm = *norm_d_;
   const auto& caps = *caps_d_;
   auto std_all = norm.std().to(torch::kFloat32);                                  // (262)
   auto out = x0.clone();                                                          // (B, T, 524)
-  AdapterResult r;
-  auto fa = norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim));        // (B, T, 262)
-  auto fb = norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim));
-  auto ja = lf::motion::positions(fa).detach();                                      // (B, T, 22, 3)
-  auto jb = lf::motion::positions(fb).detach();
-  auto pen = motion::penetration(ja, jb, caps);
-  auto colliding = pen.colliding;                                                 // (B, T) bool
-  r.collision_frames_before = colliding.sum().item<int64_t>();                    // synchronises once
-  if (r.collision_frames_before == 0) {
-    if (result) *result = r;
-    return out;
-  }
+  const auto& colliding = pen.colliding;                                          // (B, T) bool
   // The optimisation itself reads nothing back: on CUDA it is replayed from a captured graph.
   const TensorList in{ja, jb, colliding, pen.depth_per_frame};
   const TensorList res = cfg_.cuda_graph && x0.is_cuda() ? graphed_optimiser(cfg_, caps, graph_status_)(in)
                                                          : optimise(cfg_, caps, in);
-  const auto& off_final = res[0];
-  const auto& loss_before = res[1];
-  const auto& loss_after = res[2];
+  const auto& off_final = res[0];                                                 // (B, T, 3); 0 where nothing collides
   auto fb_new = out.narrow(-1, follower_ * kFeatDim, kFeatDim);                   // (B, T, 262) view
   auto delta = offset_delta(off_final, /*rigid=*/true);                          // (B, T, 262)
   if (!edit_velocity) delta.narrow(-1, lf::motion::kVel.begin, lf::motion::kVel.size()).zero_();
@@ -151,33 +170,58 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
   auto worse = per_after > per_before;                                            // (B) bool
   out = torch::where(worse.view({-1, 1, 1}), x0, out);
   auto after = torch::where(worse, per_before, per_after).sum().to(torch::kFloat64);
-  // The pass's second and last synchronisation: (3) -> host.
-  auto host = torch::stack({loss_before.to(torch::kFloat64), loss_after.to(torch::kFloat64), after}).to(torch::kCPU);
-  auto h = host.accessor<double, 1>();
-  r.loss_before = h[0];
-  r.loss_after = h[1];
-  r.collision_frames_after = static_cast<int64_t>(std::lround(h[2]));
-  if (result) *result = r;
-  return out;
+  auto summary = torch::stack({per_before.sum().to(torch::kFloat64), after, res[1].to(torch::kFloat64),
+                               res[2].to(torch::kFloat64)});                      // (4)
+  return {out, summary};
 }
 
 void Adapter::after_model(lf::diffusion::StepState& s) {
   if (std::find(steps_.begin(), steps_.end(), s.k) == steps_.end()) return;
-  AdapterResult r;
-  auto edited = adapt(s.x0, &r, cfg_.edit_velocity == "every" || s.k == 0);
-  if (cfg_.carry_edit && r.collision_frames_before > 0) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
-  s.x0 = edited;
+  const bool edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
   StepStats st;
   st.term = "adapter";
   st.iteration = s.iteration;
   st.k = s.k;
   st.t = s.t;
+  if (s.x0.is_cuda()) {
+    // No host read inside the step loop: the optimiser runs whether or not the pair collides (it
+    // leaves x0 as it is where nothing does), and the statistics are read in stats().
+    auto [edited, summary] = adapt_on_device(s.x0, edit_velocity);
+    if (cfg_.carry_edit) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
+    s.x0 = edited;
+    stats_.push_back(st);
+    pending_.push_back({stats_.size() - 1, summary});
+    return;
+  }
+  AdapterResult r;
+  auto edited = adapt(s.x0, &r, edit_velocity);
+  if (cfg_.carry_edit && r.collision_frames_before > 0) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
+  s.x0 = edited;
   st.optimised = r.collision_frames_before > 0;
   st.loss_before = r.loss_before;
   st.loss_after = r.loss_after;
   st.collision_frames_before = r.collision_frames_before;
   st.collision_frames_after = r.collision_frames_after;
   stats_.push_back(st);
+}
+
+const std::vector<StepStats>& Adapter::stats() const {
+  if (pending_.empty()) return stats_;
+  std::vector<torch::Tensor> all;
+  for (const auto& p : pending_) all.push_back(p.summary);
+  auto h = torch::stack(all).to(torch::kCPU);                                    // (N, 4): one host read
+  auto a = h.accessor<double, 2>();
+  for (size_t i = 0; i < pending_.size(); ++i) {
+    auto& st = stats_[pending_[i].index];
+    const auto n = static_cast<int64_t>(i);
+    st.collision_frames_before = static_cast<int64_t>(std::lround(a[n][0]));
+    st.collision_frames_after = static_cast<int64_t>(std::lround(a[n][1]));
+    st.optimised = st.collision_frames_before > 0;
+    st.loss_before = st.optimised ? a[n][2] : 0.0;
+    st.loss_after = st.optimised ? a[n][3] : 0.0;
+  }
+  pending_.clear();
+  return stats_;
 }
 
 }  // namespace lf::guidance

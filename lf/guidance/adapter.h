@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "lf/core/cuda_graph.h"
@@ -45,23 +46,42 @@ class Adapter : public lf::diffusion::StepHook {
   /// the follower's velocity channels follow the offset (else only its positions move).
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
+  /// adapt() with no host read, the form the step loop uses on CUDA: the optimiser runs even where
+  /// nothing collides (it then leaves x0 as it is, bit for bit), and the pass's statistics stay on
+  /// x0's device. Returns {x0 edited (B, T, 524), summary (4) float64: colliding frames before,
+  /// after, loss before, after}.
+  std::pair<torch::Tensor, torch::Tensor> adapt_on_device(const torch::Tensor& x0, bool edit_velocity = true) const;
+
   /// Captures / replays / failure of the CUDA graph its optimisation ran in (null before a CUDA pass).
   const GraphStatus* graph_status() const { return graph_status_.get(); }
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
-  const std::vector<StepStats>& stats() const { return stats_; }
-  void clear_stats() { stats_.clear(); }
+  /// Per-run statistics; those of the runs on CUDA are read from the device here, once.
+  const std::vector<StepStats>& stats() const;
+  void clear_stats() {
+    stats_.clear();
+    pending_.clear();
+  }
 
  private:
   torch::Tensor loss(const torch::Tensor& ja, const torch::Tensor& jb, const torch::Tensor& frames,
                      const motion::CapsuleSet& caps) const;
   /// The normaliser and capsules (of dtype) on device d, copied once per device.
   void to_device(torch::Device d, torch::ScalarType dtype) const;
+  /// The pass after the collision test: optimisation, edit, do-no-harm check; ja, jb (B, T, 22, 3),
+  /// pen of (ja, jb). Returns adapt_on_device's pair.
+  std::pair<torch::Tensor, torch::Tensor> finish(const torch::Tensor& x0, const torch::Tensor& ja, const torch::Tensor& jb,
+                                                 const motion::Penetration& pen, bool edit_velocity) const;
 
   AdapterConfig cfg_;
   int64_t leader_, follower_;
   lf::motion::Normalizer norm_;
   std::vector<int64_t> steps_;
-  std::vector<StepStats> stats_;
+  struct PendingSummary {
+    size_t index;           ///< into stats_
+    torch::Tensor summary;  ///< (4) adapt_on_device's, on the device
+  };
+  mutable std::vector<StepStats> stats_;
+  mutable std::vector<PendingSummary> pending_;
   mutable std::optional<torch::Device> device_;
   mutable std::optional<lf::motion::Normalizer> norm_d_;
   mutable std::optional<motion::CapsuleSet> caps_d_;

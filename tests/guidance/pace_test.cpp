@@ -321,6 +321,35 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   }
 }
 
+TEST(AdapterTest, TheInLoopFormReadsNothingBackAndGivesAdaptsResult) {
+  // adapt_on_device (what the step loop runs on CUDA) skips adapt()'s host-side early exit: on a
+  // pair that collides it gives adapt()'s x0 and numbers, on a pair that does not it runs the
+  // optimiser anyway and must leave x0 bit for bit (no NaN from an empty set of frames).
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
+  off.select(-1, 0).fill_(3.0);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  Adapter a(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  AdapterResult r;
+  auto sync = a.adapt(x_hit, &r);
+  auto [in_loop, summary] = a.adapt_on_device(x_hit);
+  EXPECT_TRUE(torch::equal(in_loop, sync));
+  ASSERT_EQ(summary.numel(), 4);
+  EXPECT_EQ(summary[0].item<double>(), static_cast<double>(r.collision_frames_before));
+  EXPECT_EQ(summary[1].item<double>(), static_cast<double>(r.collision_frames_after));
+  EXPECT_DOUBLE_EQ(summary[2].item<double>(), r.loss_before);
+  EXPECT_DOUBLE_EQ(summary[3].item<double>(), r.loss_after);
+  auto [clear, none] = a.adapt_on_device(x_far);
+  EXPECT_TRUE(torch::equal(clear, x_far));
+  EXPECT_EQ(none[0].item<double>(), 0.0);
+  EXPECT_EQ(none[1].item<double>(), 0.0);
+}
+
 TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
   if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
   auto norm = golden_normalizer();
