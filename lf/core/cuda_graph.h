@@ -40,7 +40,7 @@ TensorListFn graphed(TensorListFn f, std::shared_ptr<GraphStatus> status = nullp
 
 /// graphed(make()) shared by the whole process under `key` (made on the first call with it): hooks
 /// built per sample reuse one capture. `status` is set to that function's status. The functions
-/// are never destroyed (their graphs hold CUDA memory that must outlive no CUDA teardown).
+/// are never destroyed: their graphs hold CUDA memory, which must not be freed after CUDA's teardown.
 TensorListFn shared_graphed(const std::string& key, const std::function<TensorListFn()>& make,
                             std::shared_ptr<GraphStatus>& status);
 

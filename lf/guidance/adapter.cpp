@@ -114,12 +114,17 @@ torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, co
   return adapter_loss(cfg_, ja, jb, frames, caps);  // ja, jb (B, T, 22, 3); frames (B, T) bool
 }
 
-torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
+std::pair<torch::Tensor, torch::Tensor> Adapter::pair_joints(const torch::Tensor& x0) const {
   LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
   to_device(x0.device(), x0.scalar_type());
   const auto& norm = *norm_d_;
   auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim))).detach();  // (B, T, 22, 3)
   auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim))).detach();
+  return {ja, jb};
+}
+
+torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
+  auto [ja, jb] = pair_joints(x0);
   auto pen = motion::penetration(ja, jb, *caps_d_);
   AdapterResult r;
   r.collision_frames_before = pen.colliding.sum().item<int64_t>();                // synchronises once
@@ -138,11 +143,7 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
 }
 
 std::pair<torch::Tensor, torch::Tensor> Adapter::adapt_on_device(const torch::Tensor& x0, bool edit_velocity) const {
-  LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
-  to_device(x0.device(), x0.scalar_type());
-  const auto& norm = *norm_d_;
-  auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim))).detach();  // (B, T, 22, 3)
-  auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim))).detach();
+  auto [ja, jb] = pair_joints(x0);
   return finish(x0, ja, jb, motion::penetration(ja, jb, *caps_d_), edit_velocity);
 }
 

@@ -67,6 +67,9 @@ class Adapter : public lf::diffusion::StepHook {
                      const motion::CapsuleSet& caps) const;
   /// The normaliser and capsules (of dtype) on device d, copied once per device.
   void to_device(torch::Device d, torch::ScalarType dtype) const;
+  /// Checks x0 (B, T, 524), moves the normaliser and capsules to its device and returns the
+  /// leader's and the follower's joints (B, T, 22, 3) in metres.
+  std::pair<torch::Tensor, torch::Tensor> pair_joints(const torch::Tensor& x0) const;
   /// The pass after the collision test: optimisation, edit, do-no-harm check; ja, jb (B, T, 22, 3),
   /// pen of (ja, jb). Returns adapt_on_device's pair.
   std::pair<torch::Tensor, torch::Tensor> finish(const torch::Tensor& x0, const torch::Tensor& ja, const torch::Tensor& jb,

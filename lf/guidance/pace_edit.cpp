@@ -4,14 +4,12 @@
 
 #include <cmath>
 #include <string>
-#include <utility>
 
 #include "lf/core/error.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
-#include "lf/motion/skeleton.h"
 #include "lf/motion/temporal.h"
 
 namespace lf::guidance {

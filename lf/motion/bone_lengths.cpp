@@ -100,7 +100,7 @@ torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor&
 
 torch::Tensor lowest_foot_height(const torch::Tensor& joints) {
   check_joints22(joints, "lowest_foot_height");
-  return std::get<0>(joints.index_select(-2, tree_index(joints.device()).feet).select(-1, 1).min(-1));  // (...)    // (...)
+  return std::get<0>(joints.index_select(-2, tree_index(joints.device()).feet).select(-1, 1).min(-1));  // (...)
 }
 
 }  // namespace lf::motion
