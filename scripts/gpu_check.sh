@@ -8,7 +8,11 @@ lf_gpu_configure || exit 1
 lf_gpu_build build.log || exit 1
 T0=$SECONDS
 # One intra-op thread per test: 16 tests in parallel with 16 threads each thrash the machine.
-OMP_NUM_THREADS="${LF_CTEST_THREADS:-1}" timeout "${LF_CTEST_BUDGET_S:-1200}" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
+# LF_DEADLINE_EPOCH (date +%s): end ctest early enough to leave 45 s for the checks after it.
+BUDGET="${LF_CTEST_BUDGET_S:-1200}"
+if [ -n "${LF_DEADLINE_EPOCH:-}" ]; then BUDGET=$((LF_DEADLINE_EPOCH - $(date +%s) - 45)); [ "$BUDGET" -lt 20 ] && BUDGET=20; fi
+echo "== ctest budget $BUDGET s"
+OMP_NUM_THREADS="${LF_CTEST_THREADS:-1}" timeout "$BUDGET" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
 echo "== ctest took $((SECONDS - T0)) s"
 grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
 "$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | tail -3

@@ -7,6 +7,7 @@
 #   LF_TRAIN_STEPS   steps (default: the config's); LF_TRAIN_SETS: more --set k=v, space separated
 #   LF_BUILD_ALL=1   build every target (tests too), not only the lf program
 #   LF_COPY_MODEL=0  do not copy the weights to $OUT
+#   LF_TRAIN=0       stop after the training set is built
 source "$(dirname "$0")/gpu_common.sh"
 D="$LF_SHARED_DIR/data"
 if [ ! -x "$B/apps/lf/lf" ] || [ "${LF_BUILD_ALL:-0}" = 1 ]; then
@@ -24,6 +25,7 @@ if [ ! -d data/lf-mocap ]; then
     --set "reference_skeleton=$D/skeleton/t2m_tgt_offsets_000021.json" || exit 1
   echo "== dataset in $((SECONDS - T0)) s: $(head -c 300 data/lf-mocap/manifest.json | tr -d '\n' | grep -o '"counts".*' | head -c 200)"
 fi
+[ "${LF_TRAIN:-1}" = 0 ] && exit 0
 sets=(); [ -n "${LF_TRAIN_STEPS:-}" ] && sets+=(--set "steps=$LF_TRAIN_STEPS")
 for s in ${LF_TRAIN_SETS:-}; do sets+=(--set "$s"); done
 T0=$SECONDS

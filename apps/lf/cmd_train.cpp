@@ -2,15 +2,20 @@
 // progress bar with loss and throughput and draws the loss curve (loss_curve.png) at the end.
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
 #include "lf/core/error.h"
 #include "lf/core/interrupt.h"
 #include "lf/core/progress.h"
+#include "lf/core/strings.h"
 #include "lf/data/interhuman.h"
 #include "lf/dist/group.h"
 #include "lf/experiment/pipeline.h"
+#include "lf/io/checkpoint.h"
+#include "lf/io/json.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/preprocess.h"
 #include "lf/render/plot.h"
@@ -20,6 +25,18 @@
 
 namespace lf::cli {
 namespace {
+
+// The word vocabulary a fine-tune or a resumed run inherits: the one its archive embeds, so that the
+// token table's ids keep the meaning they were trained with. nullopt: none embedded.
+std::optional<text::WordTokenizer> inherited_vocab(const train::TrainConfig& cfg) {
+  const std::string& path = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
+  if (path.empty()) return std::nullopt;
+  const std::string text = io::load_tensor_archive_meta(path);
+  if (text.empty() || text.front() != '{') return std::nullopt;  // a converted InterGen archive
+  const auto meta = io::parse_json(text, path);
+  if (!meta.is_object() || !meta.contains(train::kMetaTextVocab)) return std::nullopt;
+  return experiment::word_vocab_from_json(meta.at(train::kMetaTextVocab), path);
+}
 
 void draw_loss_curve(const std::string& png, const train::TrainResult& r) {
   render::Series train_s{"train total", {}, {}}, val_s{"validation total", {}, {}};
@@ -84,10 +101,24 @@ int cmd_train(int argc, char** argv) {
       caps.push_back(c);
       caps.push_back(motion::swap_left_right_text(c));
     }
-    try {
-      words = std::make_shared<text::WordTokenizer>(text::WordTokenizer::build(caps, cfg.model.clip_vocab_size));
-    } catch (const Error& e) {
-      throw Error(fmt::format("tokenizer: words: {}", e.what()));
+    if (auto inherited = inherited_vocab(cfg)) {
+      const std::string& path = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
+      LF_CHECK(inherited->vocab_size() == cfg.model.clip_vocab_size,
+               "{}: embedded vocabulary has {} ids but model.clip_vocab_size is {}", path, inherited->vocab_size(),
+               cfg.model.clip_vocab_size);
+      std::set<std::string> unknown;
+      for (const auto& c : caps)
+        for (auto& w : inherited->unknown_words(c)) unknown.insert(w);
+      if (!unknown.empty() && !a.quiet)
+        std::fprintf(stderr, "lf train: warning: %zu caption words are not in %s's vocabulary and train as the "
+                     "unknown token: %s\n", unknown.size(), path.c_str(), join({unknown.begin(), unknown.end()}).c_str());
+      words = std::make_shared<text::WordTokenizer>(std::move(*inherited));
+    } else {
+      try {
+        words = std::make_shared<text::WordTokenizer>(text::WordTokenizer::build(caps, cfg.model.clip_vocab_size));
+      } catch (const Error& e) {
+        throw Error(fmt::format("tokenizer: words: {}", e.what()));
+      }
     }
     tokenize = [words, context](const std::vector<std::string>& t) { return words->tokenize(t, context, true); };
   } else {

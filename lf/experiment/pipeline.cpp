@@ -13,16 +13,6 @@ namespace {
 
 constexpr const char* kWordsKind = "words";
 
-torch::Tensor stats_vector(const io::Json& j, const std::string& key, const std::string& source) {
-  LF_CHECK(j.is_object() && j.contains(key) && j.at(key).is_array(), "{}: meta '{}' has no '{}' array", source,
-           train::kMetaNormalizer, key);
-  const auto& a = j.at(key).as_array();
-  LF_CHECK(static_cast<int64_t>(a.size()) == motion::kFeatDim, "{}: meta '{}.{}' has {} values, expected {}", source,
-           train::kMetaNormalizer, key, a.size(), motion::kFeatDim);
-  std::vector<float> v;
-  for (const auto& x : a) v.push_back(static_cast<float>(x.as_number()));
-  return torch::tensor(v, torch::kFloat32);  // (262,)
-}
 
 }  // namespace
 
@@ -78,9 +68,9 @@ InterGenPipeline::InterGenPipeline(const model::ModelConfig& cfg, const std::str
                "{}: embedded vocabulary has {} ids but model.clip_vocab_size is {}", checkpoint,
                words_->vocab_size(), cfg.clip_vocab_size);
     }
-    if (meta.is_object() && meta.contains(train::kMetaNormalizer)) {
-      embedded_mean_ = stats_vector(meta.at(train::kMetaNormalizer), "mean", checkpoint);
-      embedded_std_ = stats_vector(meta.at(train::kMetaNormalizer), "std", checkpoint);
+    if (auto norm = train::embedded_normalizer(meta, checkpoint)) {
+      embedded_mean_ = norm->mean();
+      embedded_std_ = norm->std();
     }
   }
   net_->eval();

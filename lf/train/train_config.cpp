@@ -1,5 +1,6 @@
 // lf/train/train_config.cpp — the training configs' field lists and checks (OptimConfig,
-// TrainConfig; trainer.h) and the learning-rate schedule they describe.
+// LossWeightsConfig, TrainConfig; trainer.h), the learning-rate schedule they describe and the
+// statistics an archive's metadata carries.
 #include "lf/train/trainer.h"
 
 #include <torch/version.h>
@@ -9,6 +10,7 @@
 
 #include "lf/core/constants.h"
 #include "lf/core/error.h"
+#include "lf/motion/features.h"
 #include "lf/train/amp.h"
 
 namespace lf::train {
@@ -22,6 +24,18 @@ void OptimConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("ema_decay", ema_decay, {"EMA decay of the weights (0 = off)", lf::Range{0, 0.999999}});
 }
 
+void LossWeightsConfig::visit_fields(lf::FieldVisitor& v) {
+  const lf::Range nonneg{0, {}};
+  v.field("simple", w.simple, {"weight of the x0 MSE in normalised space", nonneg});
+  v.field("dm", w.dm, {"weight of the two-person distance map (DM)", nonneg});
+  v.field("ja", w.ja, {"weight of the joint affinity (JA)", nonneg});
+  v.field("ro", w.ro, {"weight of the relative orientation (RO)", nonneg});
+  v.field("vel", w.vel, {"weight of the joint velocities (VEL_A, VEL_B)", nonneg});
+  v.field("bl", w.bl, {"weight of the bone lengths (BL_A, BL_B)", nonneg});
+  v.field("fc", w.fc, {"weight of the foot contact term (FC_A, FC_B): squared foot velocity where the prediction "
+                       "has the foot down", nonneg});
+}
+
 void TrainConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("source", source, {"training data", {}, {"bvh", "interhuman"}});
   v.group("data", data, "mocap clips (source: bvh)");
@@ -30,6 +44,7 @@ void TrainConfig::visit_fields(lf::FieldVisitor& v) {
   v.group("model", model, "network sizes (lf::model::ModelConfig)");
   v.group("diffusion", diffusion, "diffusion process (training uses diffusion_steps and beta_schedule)");
   v.group("optim", optim, "optimiser and learning-rate schedule");
+  v.group("loss", loss, "weights of the objective's terms (docs/training.md; default: InterGen's)");
   v.field("t_bar", t_bar, {"geometric losses only for t <= t_bar (InterGen T_BAR)", lf::Range{0, {}}});
   v.field("cond_drop_prob", cond_drop_prob, {"text dropout for classifier-free guidance", lf::Range{0, 1}});
   v.field("batch_size", batch_size, {"samples per step", lf::Range{1, 1 << 16}});
@@ -49,7 +64,8 @@ void TrainConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("log_every", log_every, {"CSV row every N steps", lf::Range{1, {}}});
   v.field("init_checkpoint", init_checkpoint, {"fine-tune from this converted InterGen / lf archive"});
   v.field("resume", resume, {"continue from a ckpt_<step>.pt of an earlier run (its .optim.pt beside it)"});
-  v.field("stats_dir", stats_dir, {"folder with global_mean.npy / global_std.npy; empty = compute from the data"});
+  v.field("stats_dir", stats_dir, {"folder with global_mean.npy / global_std.npy; empty = the statistics embedded in "
+                                   "init_checkpoint if it has them, else computed from the data"});
   v.field("stats_samples", stats_samples, {"samples drawn to compute the statistics", lf::Range{1, {}}});
   v.field("vocab", vocab, {"CLIP BPE vocabulary (bpe_simple_vocab_16e6.txt.gz)"});
   v.field("tokenizer", tokenizer,
@@ -73,6 +89,22 @@ double learning_rate(const OptimConfig& o, int64_t s, int64_t steps) {
   double f = o.cosine ? 0.5 * (1 + std::cos(kPi * static_cast<double>(s) / static_cast<double>(steps))) : 1.0;
   if (o.warmup_steps > 0) f *= std::min(1.0, static_cast<double>(s + 1) / static_cast<double>(o.warmup_steps));
   return o.lr * f;
+}
+
+std::optional<motion::Normalizer> embedded_normalizer(const io::Json& meta, const std::string& source) {
+  if (!meta.is_object() || !meta.contains(kMetaNormalizer)) return std::nullopt;
+  const auto& j = meta.at(kMetaNormalizer);
+  auto vec = [&](const char* key) {
+    LF_CHECK(j.is_object() && j.contains(key) && j.at(key).is_array(), "{}: meta '{}' has no '{}' array", source,
+             kMetaNormalizer, key);
+    const auto& a = j.at(key).as_array();
+    LF_CHECK(static_cast<int64_t>(a.size()) == motion::kFeatDim, "{}: meta '{}.{}' has {} values, expected {}",
+             source, kMetaNormalizer, key, a.size(), motion::kFeatDim);
+    std::vector<float> v;
+    for (const auto& x : a) v.push_back(static_cast<float>(x.as_number()));
+    return torch::tensor(v, torch::kFloat32);  // (262,)
+  };
+  return motion::Normalizer(vec("mean"), vec("std"));
 }
 
 }  // namespace lf::train

@@ -40,6 +40,14 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The statistics an lf archive embeds; nullopt for an archive without lf's JSON metadata (a
+// converted InterGen checkpoint) or without them.
+std::optional<motion::Normalizer> archive_normalizer(const std::string& path) {
+  const std::string text = io::load_tensor_archive_meta(path);
+  if (text.empty() || text.front() != '{') return std::nullopt;
+  return embedded_normalizer(io::parse_json(text, path), path);
+}
+
 }  // namespace
 
 std::pair<torch::Tensor, torch::Tensor> feature_stats(const std::vector<data::InterHumanBatch>& batches,
@@ -147,6 +155,7 @@ struct Trainer::State {
     };
     TrainingLossOptions o;
     o.t_bar = cfg.t_bar;
+    o.weights = cfg.loss.w;
     if (group->size() > 1)  // this shard's share of the whole batch's loss
       o.totals = [this](double frames, double timesteps) {
         const auto v = group->all_reduce_sum({frames, timesteps});
@@ -220,11 +229,17 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Gro
     for (const auto& p : s.params) s.ema.push_back(p.detach().clone());
   s.schedule = diffusion::make_schedule(s.cfg.diffusion.beta_schedule, s.cfg.diffusion.diffusion_steps);
 
-  // Statistics: a resumed run reuses those beside its checkpoint; else stats_dir; else the data.
+  // Statistics: a resumed run reuses those beside its checkpoint; else stats_dir; else those embedded
+  // in init_checkpoint (a fine-tune keeps the normalisation its weights were trained in); else the data.
   fs::path stats_dir = !s.cfg.resume.empty() ? fs::path(s.cfg.resume).parent_path() : fs::path(s.cfg.stats_dir);
+  std::optional<motion::Normalizer> inherited;
+  if (s.cfg.resume.empty() && s.cfg.stats_dir.empty() && !s.cfg.init_checkpoint.empty())
+    inherited = archive_normalizer(s.cfg.init_checkpoint);
   if (!s.cfg.resume.empty() || !s.cfg.stats_dir.empty()) {
     s.norm = motion::Normalizer::from_files((stats_dir / "global_mean.npy").string(),
                                             (stats_dir / "global_std.npy").string());
+  } else if (inherited) {
+    s.norm = std::move(*inherited);
   } else {
     auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset + 1);
     std::vector<data::InterHumanBatch> batches;

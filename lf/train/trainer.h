@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,6 +53,11 @@ namespace lf::train {
 inline constexpr const char* kMetaTextVocab = "text_vocab";
 inline constexpr const char* kMetaNormalizer = "normalizer";
 
+/// The statistics embedded in an archive's metadata under kMetaNormalizer (mean, std: (262,)
+/// float32); nullopt when the archive has none (not lf's JSON, or no such key). A key that is
+/// there but malformed is an lf::Error naming `source`.
+std::optional<motion::Normalizer> embedded_normalizer(const io::Json& meta, const std::string& source);
+
 struct OptimConfig : lf::Config {
   double lr = 1e-4;            ///< AdamW peak learning rate (InterGen: 1e-4)
   double weight_decay = 2e-5;  ///< AdamW weight decay (InterGen: 2e-5)
@@ -60,6 +66,12 @@ struct OptimConfig : lf::Config {
   double grad_clip = 0.5;      ///< clip_grad_norm_ max norm (0 = no clipping; InterGen: 0.5)
   double ema_decay = 0.0;      ///< EMA of the weights (0 = off), e.g. 0.999
 
+  void visit_fields(lf::FieldVisitor& v) override;
+};
+
+/// The objective's term weights (losses.h LossWeights); the defaults are InterGen's.
+struct LossWeightsConfig : lf::Config {
+  LossWeights w{};
   void visit_fields(lf::FieldVisitor& v) override;
 };
 
@@ -77,6 +89,7 @@ struct TrainConfig : lf::Config {
   model::ModelConfig model;
   diffusion::DiffusionConfig diffusion;  ///< diffusion_steps and beta_schedule of the training process
   OptimConfig optim;
+  LossWeightsConfig loss;                ///< term weights (default: InterGen's)
   int64_t t_bar = kDefaultTBar;          ///< geometric losses only for t <= t_bar
   double cond_drop_prob = kCondDropProb; ///< text dropout for classifier-free guidance
   int64_t batch_size = 32;
@@ -94,7 +107,7 @@ struct TrainConfig : lf::Config {
   int64_t log_every = 1;                 ///< CSV row every N steps (and every validated step)
   std::string init_checkpoint;           ///< fine-tune: start from this converted InterGen archive
   std::string resume;                    ///< continue from out_dir-style ckpt_<step>.pt
-  std::string stats_dir;                 ///< global_mean.npy / global_std.npy; empty = from the data
+  std::string stats_dir;                 ///< global_mean.npy / global_std.npy; empty = init_checkpoint's embedded ones, else the data
   int64_t stats_samples = 256;           ///< samples drawn to compute the statistics
   std::string vocab = "../shared/data/clip/bpe_simple_vocab_16e6.txt.gz";  ///< CLIP BPE file (read by the caller)
   std::string tokenizer = "clip";        ///< clip (BPE `vocab`) | words (vocabulary of the captions, embedded with the stats)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "lf/core/error.h"
@@ -181,6 +182,67 @@ TEST(Trainer, FineTuneStartsFromTheGivenWeightsAndFrozenClipStaysFixed) {
   EXPECT_GT(changed, 10);
   b.init_checkpoint = dir.file("missing.pt");
   EXPECT_THROW(tr::Trainer(b, tokenizer()), lf::Error);
+}
+
+// The step-1 terms of two runs that differ only in loss weights: the network, batch, t and noise are
+// the same, so each weighted term scales by its weight's ratio and the total is their sum.
+TEST(Trainer, LossWeightsScaleTheirTermsAndTheTotal) {
+  lf::test::TempDir dir;
+  auto first_terms = [&](const std::string& out, const std::vector<std::string>& sets) {
+    auto c = tiny_config(dir, out);
+    c.steps = 1;
+    lf::io::apply_overrides(c, sets);
+    std::map<std::string, double> terms;
+    double total = 0;
+    tr::Trainer(c, tokenizer()).run([&](const tr::TrainStats& st) {
+      for (const auto& [k, v] : st.terms) terms[k] = v;
+      total = st.total;
+      return true;
+    });
+    return std::make_pair(terms, total);
+  };
+  auto [base, base_total] = first_terms("base", {});
+  auto [w, w_total] = first_terms("w", {"loss.vel=60", "loss.bl=0", "loss.dm=6", "loss.fc=300"});
+  ASSERT_GT(base["VEL_A"], 0);
+  EXPECT_NEAR(w["VEL_A"], 2 * base["VEL_A"], 1e-5 * base["VEL_A"]);
+  EXPECT_NEAR(w["VEL_B"], 2 * base["VEL_B"], 1e-5 * base["VEL_B"]);
+  EXPECT_EQ(w["BL_A"], 0);
+  EXPECT_GT(base["BL_A"], 0);
+  EXPECT_NEAR(w["DM"], 2 * base["DM"], 1e-5 * base["DM"] + 1e-12);
+  EXPECT_NEAR(w["FC_A"], 10 * base["FC_A"], 1e-5 * base["FC_A"] + 1e-12);
+  EXPECT_NEAR(w["simple"], base["simple"], 1e-6 * base["simple"]);
+  const double parts = w["A"] + w["B"] + w["inter_total"];
+  EXPECT_NEAR(w_total, parts, 1e-5 * parts);
+  EXPECT_GT(w_total, base_total);
+  tr::TrainConfig bad;
+  EXPECT_THROW(lf::io::apply_overrides(bad, {"loss.fc=-1"}), lf::Error);
+}
+
+// A fine-tune from an archive that embeds its statistics (tokenizer: words) normalises with them,
+// not with statistics of its own data; from an archive without them it computes its own.
+TEST(Trainer, FineTuneKeepsTheStatisticsItsArchiveEmbeds) {
+  lf::test::TempDir dir;
+  auto a = tiny_config(dir, "a");
+  a.steps = 1;
+  a.tokenizer = "words";  // what embeds the statistics; the test's token ids come from CLIP's BPE either way
+  tr::Trainer ta(a, tokenizer());
+  auto ra = ta.run();
+  auto b = tiny_config(dir, "b");
+  b.steps = 1;
+  b.stats_samples = 5;  // would give other statistics if computed
+  b.seed = 3;
+  b.init_checkpoint = ra.final_checkpoint;
+  tr::Trainer tb(b, tokenizer());
+  EXPECT_TRUE(torch::equal(tb.normalizer().mean(), ta.normalizer().mean()));
+  EXPECT_TRUE(torch::equal(tb.normalizer().std(), ta.normalizer().std()));
+  auto c = tiny_config(dir, "c");
+  c.steps = 1;
+  c.tokenizer = "clip";  // no embedded statistics
+  auto rc = tr::Trainer(c, tokenizer()).run();
+  b.init_checkpoint = rc.final_checkpoint;
+  b.out_dir = dir.file("b2");
+  tr::Trainer tb2(b, tokenizer());
+  EXPECT_FALSE(torch::equal(tb2.normalizer().mean(), ta.normalizer().mean()));
 }
 
 TEST(TrainConfig, BadKeysTypesAndCombinationsAreErrors) {

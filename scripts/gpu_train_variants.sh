@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# scripts/gpu_train_variants.sh — fine-tunes several variants of the built-in model's recipe at once on
+# one GPU (a small model leaves the card mostly idle, so two runs side by side each keep most of one
+# run's step rate), all from the same archive, each until TIME_S seconds have passed; copies each
+# EMA archive (in 12 MiB parts: cat NAME/final.ema.pt.part* > NAME.pt) and its log to $OUT/NAME/.
+# Needs lf built (build-gpu) and the training set (data/lf-mocap), e.g. from an earlier call of
+# scripts/gpu_train.sh on the same warm machine (LF_TRAIN=0 builds only those).
+#   INIT=.gpu_ckpt/final.ema.pt TIME_S=520 STEPS=2500 bash scripts/gpu_train_variants.sh \
+#     "more:" "fc10:loss.fc=300"        (NAME:--set pairs separated by spaces)
+# The shared settings (SETS, default below) come first; a variant's own --set pairs override them.
+source "$(dirname "$0")/gpu_common.sh"
+INIT="${INIT:?INIT: the archive to start from}"
+TIME_S="${TIME_S:-520}"; STEPS="${STEPS:-2500}"
+SETS="${SETS:-batch_size=128 amp=true tf32=true data_workers=6 optim.lr=0.0002 optim.warmup_steps=100 val_every=500 checkpoint_every=100000 log_every=50}"
+LF="$B/apps/lf/lf"
+[ -x "$LF" ] && [ -d data/lf-mocap ] || { echo "gpu_train_variants.sh: build lf and data/lf-mocap first"; exit 1; }
+[ -f "$INIT" ] || { echo "gpu_train_variants.sh: INIT $INIT is missing"; exit 1; }
+pids=(); names=()
+for v in "$@"; do
+  name="${v%%:*}"; own="${v#*:}"
+  sets=(--set "init_checkpoint=$INIT" --set "steps=$STEPS" --set "time_limit_s=$TIME_S")
+  for s in $SETS $own; do sets+=(--set "$s"); done
+  mkdir -p "out/variants/$name"
+  "$LF" train --config configs/train/builtin.yaml --out "out/variants/$name" --quiet "${sets[@]}" \
+    > "out/variants/$name/stdout.txt" 2>&1 &
+  pids+=($!); names+=("$name")
+  echo "== $name: ${sets[*]}"
+done
+for i in "${!pids[@]}"; do
+  wait "${pids[$i]}"; rc=$?
+  name="${names[$i]}"; d="out/variants/$name"
+  echo "== $name: exit $rc; $(tail -1 $d/train_log.csv)"; tail -3 "$d/stdout.txt"
+  mkdir -p "$OUT/$name"
+  cp "$d/train_log.csv" "$OUT/$name/" 2>/dev/null
+  [ -f "$d/final.ema.pt" ] && { split -b 12M -d "$d/final.ema.pt" "$OUT/$name/final.ema.pt.part"; sha256sum "$d/final.ema.pt"; }
+done
