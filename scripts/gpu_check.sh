@@ -3,8 +3,11 @@
 # (CUDA), then check CPU/CUDA agreement and run the speed sweep (scripts/gpu_bench.sh) on the GPU. Used on the GPU machine
 # (docs/building.md); needs a folder with the shared goldens/data: LF_SHARED_DIR (default ../shared).
 source "$(dirname "$0")/gpu_common.sh"
+# The tests' configs name their assets as ../shared/...; on a machine that has only LF_SHARED_DIR
+# (the device's .gpu_shared), link it there.
+[ -e ../shared ] || ln -s "$LF_SHARED_DIR" ../shared
 echo "== machine: $(nproc) cores; $("$LF_PYTHON" -c 'import torch;print("torch", torch.__version__, "cuda", torch.version.cuda, torch.cuda.get_device_name(0) if torch.cuda.is_available() else "no gpu")')"
-lf_gpu_configure || exit 1
+lf_gpu_configure -DLF_BUILD_TESTS=ON || exit 1   # ON: a build tree configured by gpu_session.sh has it OFF in its cache
 lf_gpu_build build.log || exit 1
 T0=$SECONDS
 # One intra-op thread per test: 16 tests in parallel with 16 threads each thrash the machine.
@@ -15,7 +18,7 @@ echo "== ctest budget $BUDGET s"
 OMP_NUM_THREADS="${LF_CTEST_THREADS:-1}" timeout "$BUDGET" ctest --test-dir "$B" -j"$(nproc)" --output-on-failure > "$OUT/ctest.log" 2>&1
 echo "== ctest took $((SECONDS - T0)) s"
 grep -E "tests passed|\(Failed\)|Not Run" "$OUT/ctest.log"
-"$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | tail -3
+"$B/apps/lf/lf" verify-reference "$LF_SHARED_DIR/golden/intergen-tiny" | grep -E "FAIL|passed"
 "$LF_PYTHON" scripts/convert_intergen.py "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" "$B/tiny.pt" > /dev/null
 for run in cpu:text cuda:text cpu:guided cuda:guided; do
   dev=${run%%:*}; traj=(); [ "${run#*:}" = guided ] && traj=(--trajectory configs/trajectories/circle_r1.csv)

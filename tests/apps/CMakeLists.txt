@@ -2,7 +2,7 @@
 if(NOT TARGET lf_cli)
   return()  # apps not built (LF_BUILD_APPS=OFF)
 endif()
-lf_add_test(lf_cli_tests SOURCES cli_test.cpp cli_constraints_test.cpp cli_outputs_test.cpp cli_dist_test.cpp DEPS lf::io LABELS golden)
+lf_add_test(lf_cli_tests SOURCES cli_test.cpp cli_constraints_test.cpp cli_outputs_test.cpp cli_dist_test.cpp DEPS lf::io lf::dist LABELS golden)
 target_compile_definitions(lf_cli_tests PRIVATE LF_CLI_PATH="$<TARGET_FILE:lf_cli>" LF_PYTHON="${LF_PYTHON}")
 add_dependencies(lf_cli_tests lf_cli)
 if(LF_HAVE_UTF8PROC)

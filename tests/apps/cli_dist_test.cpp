@@ -11,6 +11,7 @@
 #include <map>
 #include <vector>
 
+#include "lf/dist/group.h"
 #include "lf/io/json.h"
 #include "lf/io/npy.h"
 #include "tests/apps/cli_support.h"
@@ -79,6 +80,7 @@ std::string write_train_config(lf::test::TempDir& tmp) {
 }
 
 TEST(CliDist, TwoProcessTrainingFollowsTheOneProcessLossCurveAndOnlyRankZeroWrites) {
+  if (!lf::dist::backend_available("gloo")) GTEST_SKIP() << "this libtorch build has no c10d Gloo (lf runs a world of one)";
   lf::test::TempDir tmp;
   const std::string cfg = write_train_config(tmp);
   RunResult one = run("train --config " + cfg + " --out " + tmp.file("one") + " --quiet");
@@ -104,6 +106,7 @@ TEST(CliDist, TwoProcessTrainingFollowsTheOneProcessLossCurveAndOnlyRankZeroWrit
 }
 
 TEST(CliDist, TwoProcessAblationSplitsTheCellsAndWritesTheOneProcessTables) {
+  if (!lf::dist::backend_available("gloo")) GTEST_SKIP() << "this libtorch build has no c10d Gloo (lf runs a world of one)";
   lf::test::TempDir tmp;
   const std::string cfg = tmp.file("a.yaml");
   std::ofstream(cfg) << "base: " << source_path("configs/generate/tiny.yaml") << "\nset:\n"

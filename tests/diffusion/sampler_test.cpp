@@ -80,7 +80,8 @@ TEST(Sampler, GoldenDdimLoopReplayIsSelfConsistent) {
     } else {
       max_rel64 = std::max(max_rel64, rel);
     }
-    // the float32 recipe, element by element, for a few elements: exact
+    // the float32 recipe, element by element, for a few elements: exact up to the last bit, which a
+    // vectorised kernel may round the other way (libtorch 2.11's CPU kernels fuse p + q: 1 ulp off)
     const float c1 = static_cast<float>(std::sqrt(1 / ab)), c2 = static_cast<float>(std::sqrt(1 / ab - 1));
     const float abp32 = static_cast<float>(abp);
     const float sa = std::sqrt(abp32), sb = std::sqrt(1.0f - abp32);
@@ -90,7 +91,9 @@ TEST(Sampler, GoldenDdimLoopReplayIsSelfConsistent) {
       const float e = (scaled - x0v) / c2;
       const float p = x0v * sa;
       const float q = sb * e;
-      EXPECT_EQ(outs[i][0][5][j].item<float>(), p + q) << "step " << i << " elem " << j;
+      const float got = outs[i][0][5][j].item<float>(), want = p + q;
+      const float ulp = std::nextafter(std::fabs(want), INFINITY) - std::fabs(want);
+      EXPECT_LE(std::fabs(got - want), ulp) << "step " << i << " elem " << j << ": " << got << " vs " << want;
     }
   }
   std::cout << "[measured] golden replay: float32-recipe step vs float64 step, max rel diff "

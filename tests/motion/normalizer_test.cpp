@@ -44,8 +44,8 @@ TEST(Normalizer, RoundTripOnRealStats) {
   if (torch::cuda::is_available()) devices.emplace_back(torch::kCUDA);
   for (auto d : devices) {
     auto nd = n.to(d);
-    EXPECT_EQ(nd.mean().device(), d);
-    EXPECT_EQ(nd.std().device(), d);
+    EXPECT_EQ(nd.mean().device().type(), d.type());  // cuda:0 for the kCUDA asked for
+    EXPECT_EQ(nd.std().device().type(), d.type());
     EXPECT_TRUE(AllClose(nd.denormalize(z.to(d)).cpu(), n.denormalize(z), 1e-6));
     EXPECT_TRUE(AllClose(nd.normalize(x.to(d)).cpu(), z, 1e-6));
   }
