@@ -55,9 +55,12 @@ inline const std::string& converted_tiny() {
 }
 
 /// The tiny-model generate command line (length 60, DDIM-50) plus `extra`, writing to `out`.
+// The matmul attention path on every libtorch: a random-weight model amplifies fused attention's last
+// bits (libtorch >= 2.1 picks it under `auto`) into another sample, and the thresholds below are
+// for this one.
 inline std::string tiny_generate(const std::string& extra, const std::string& out) {
   return "generate --config " + lf::test::source_path("configs/generate/tiny.yaml") + " --checkpoint " + converted_tiny() +
-         " --set length=60 --seed 3 --quiet " + extra + " --out " + out;
+         " --set length=60 --seed 3 --set inference.attention=matmul --quiet " + extra + " --out " + out;
 }
 
 inline std::string file_bytes(const std::string& path) {

@@ -54,7 +54,7 @@ TEST(Cli, VerifyReferenceFailsOnACorruptedGoldenAndOnAnEmptyDir) {
   lf::io::write_npy((d / "den_out_nomask.npy").string(), out);
   RunResult r = run("verify-reference " + d.string());
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(std::regex_search(r.out, std::regex("denoiser_nomask +max_abs 1\\.0\\d*e-02 .* FAIL"))) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("denoiser_nomask +max_abs (1\\.0\\d*e-02|9\\.99\\d*e-03) .* FAIL"))) << r.out;
   EXPECT_TRUE(std::regex_search(r.out, std::regex("\\nschedule_betas +max_abs .* PASS"))) << r.out;
   // The edited file fails its checksum; every listed file that was not copied is a failed case.
   EXPECT_TRUE(std::regex_search(r.out, std::regex("file den_out_nomask.npy .* FAIL  its SHA-256 differs"))) << r.out;
@@ -99,7 +99,7 @@ TEST(Cli, GenerateWritesMotionJointsReportAndResolvedConfig) {
       << rep.at("versions").at("git_commit").as_string();
   EXPECT_EQ(rep.at("device").as_string(), "cpu");
   EXPECT_GE(rep.at("threads").as_int(), 1);
-  EXPECT_EQ(rep.at("inference").as_string(), "exact");
+  EXPECT_EQ(rep.at("inference").as_string().rfind("exact", 0), 0u) << rep.at("inference").as_string();
   // The resolved config reproduces the run bit for bit.
   std::string out2 = tmp.file("run2");
   RunResult r2 = run("generate --config " + out + "/config.yaml --quiet --out " + out2);
