@@ -14,8 +14,6 @@
 #include "lf/data/interhuman.h"
 #include "lf/dist/group.h"
 #include "lf/experiment/pipeline.h"
-#include "lf/io/checkpoint.h"
-#include "lf/io/json.h"
 #include "lf/io/yaml_config.h"
 #include "lf/motion/preprocess.h"
 #include "lf/render/plot.h"
@@ -26,17 +24,6 @@
 namespace lf::cli {
 namespace {
 
-// The word vocabulary a fine-tune or a resumed run inherits: the one its archive embeds, so that the
-// token table's ids keep the meaning they were trained with. nullopt: none embedded.
-std::optional<text::WordTokenizer> inherited_vocab(const train::TrainConfig& cfg) {
-  const std::string& path = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
-  if (path.empty()) return std::nullopt;
-  const std::string text = io::load_tensor_archive_meta(path);
-  if (text.empty() || text.front() != '{') return std::nullopt;  // a converted InterGen archive
-  const auto meta = io::parse_json(text, path);
-  if (!meta.is_object() || !meta.contains(train::kMetaTextVocab)) return std::nullopt;
-  return experiment::word_vocab_from_json(meta.at(train::kMetaTextVocab), path);
-}
 
 void draw_loss_curve(const std::string& png, const train::TrainResult& r) {
   render::Series train_s{"train total", {}, {}}, val_s{"validation total", {}, {}};
@@ -101,8 +88,12 @@ int cmd_train(int argc, char** argv) {
       caps.push_back(c);
       caps.push_back(motion::swap_left_right_text(c));
     }
-    if (auto inherited = inherited_vocab(cfg)) {
-      const std::string& path = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
+    // A fine-tune or a resumed run keeps the vocabulary its archive embeds: the token table's ids
+    // keep the meaning they were trained with.
+    const std::string& from = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
+    auto inherited = from.empty() ? std::nullopt : experiment::archive_word_vocab(from);
+    if (inherited) {
+      const std::string& path = from;
       LF_CHECK(inherited->vocab_size() == cfg.model.clip_vocab_size,
                "{}: embedded vocabulary has {} ids but model.clip_vocab_size is {}", path, inherited->vocab_size(),
                cfg.model.clip_vocab_size);

@@ -24,12 +24,13 @@ io::Json quality_json(const MotionQuality& q) {
   j.set("floor_height_m", io::Json(q.floor_height_m));
   j.set("floating_ratio", io::Json(q.floating_ratio));
   j.set("penetration_ratio", io::Json(q.penetration_ratio));
+  j.set("root_speed_mps", io::Json(q.root_speed_mps));
   j.set("frames", io::Json(q.frames));
   return j;
 }
 
 struct Acc {
-  double skate = 0, bone = 0, floor = 0, floating = 0, pen = 0;
+  double skate = 0, bone = 0, floor = 0, floating = 0, pen = 0, speed = 0;
   int64_t n = 0, overlapping = 0;
   void add(const MotionQuality& q) {
     skate += q.foot_skating_ratio;
@@ -37,6 +38,7 @@ struct Acc {
     floor += q.floor_height_m;
     floating += q.floating_ratio;
     pen += q.penetration_ratio;
+    speed += q.root_speed_mps;
     overlapping += q.penetration_ratio > 0;
     ++n;
   }
@@ -50,6 +52,7 @@ struct Acc {
     j.set("floating_ratio", io::Json(floating / d));
     j.set("penetration_ratio", io::Json(pen / d));
     j.set("samples_with_overlap", io::Json(overlapping));
+    j.set("root_speed_mps", io::Json(speed / d));
     return j;
   }
 };
@@ -90,6 +93,11 @@ MotionQuality motion_quality(const torch::Tensor& joints, const motion::CapsuleC
     auto lowest = motion::lowest_foot_height(j[p]);                                 // (T)
     q.floor_height_m += lowest.median().item<double>() / 2;
     q.floating_ratio += (lowest > kFloatingHeightM).to(torch::kFloat64).mean().item<double>() / 2;
+    if (q.frames > 1) {
+      auto root_xz = j[p].select(1, motion::kRootJoint).index_select(1, torch::tensor({0, 2}));  // (T, 2)
+      const double path_m = (root_xz.slice(0, 1) - root_xz.slice(0, 0, -1)).norm(2, 1).sum().item<double>();
+      q.root_speed_mps += path_m / (static_cast<double>(q.frames - 1) / eval::kDefaultFps) / 2;
+    }
   }
   q.penetration_ratio = motion::summarize(motion::penetration(j[0], j[1], capsules)).penetrating_ratio;
   return q;
@@ -160,8 +168,8 @@ HeldoutResult run_heldout(const HeldoutConfig& cfg_in, const HeldoutProgress& pr
   }
   auto summary = io::Json::object();
   res.table_md = fmt::format("| items ({} split, {} sample(s) each) | | foot skating ratio | bone-length std (cm) | "
-                             "floor height (cm) | floating frames | penetration frames | samples with overlap |\n"
-                             "|---|---|---|---|---|---|---|---|\n", cfg.split, cfg.samples);
+                             "floor height (cm) | floating frames | penetration frames | samples with overlap | root speed (m/s) |\n"
+                             "|---|---|---|---|---|---|---|---|---|\n", cfg.split, cfg.samples);
   for (const char* g : {"all", "no_contact", "contact"}) {
     if (!gt.count(g)) continue;
     auto s = io::Json::object();
@@ -170,9 +178,9 @@ HeldoutResult run_heldout(const HeldoutConfig& cfg_in, const HeldoutProgress& pr
     summary.set(g, s);
     for (const auto& [who, a] : {std::pair<const char*, const Acc*>{"ground truth", &gt[g]}, {"generated", &gen[g]}}) {
       const double d = static_cast<double>(std::max<int64_t>(a->n, 1));
-      res.table_md += fmt::format("| {} ({}) | {} | {:.3f} | {:.2f} | {:.1f} | {:.3f} | {:.3f} | {} / {} |\n", g,
-                                  gt[g].n, who, a->skate / d, 100 * a->bone / d, 100 * a->floor / d, a->floating / d,
-                                  a->pen / d, a->overlapping, a->n);
+      res.table_md += fmt::format("| {} ({}) | {} | {:.3f} | {:.2f} | {:.1f} | {:.3f} | {:.3f} | {} / {} | {:.2f} |\n",
+                                  g, gt[g].n, who, a->skate / d, 100 * a->bone / d, 100 * a->floor / d,
+                                  a->floating / d, a->pen / d, a->overlapping, a->n, a->speed / d);
     }
   }
   res.report = io::Json::object();

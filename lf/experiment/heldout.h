@@ -35,6 +35,8 @@ struct MotionQuality {
   double floor_height_m = 0;       ///< mean over persons of the median per-frame lowest foot-joint height
   double floating_ratio = 0;       ///< frames where a person's lowest foot joint is > 0.10 m up (mean of persons)
   double penetration_ratio = 0;    ///< capsule penetration frames / frames
+  double root_speed_mps = 0;       ///< mean of persons: horizontal root path length / duration (30 fps): a
+                                   ///< model that stands still has no skating to show; this is its cost
   int64_t frames = 0;
 };
 

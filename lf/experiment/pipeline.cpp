@@ -16,6 +16,14 @@ constexpr const char* kWordsKind = "words";
 
 }  // namespace
 
+std::optional<text::WordTokenizer> archive_word_vocab(const std::string& path) {
+  const std::string text = io::load_tensor_archive_meta(path);
+  if (text.empty() || text.front() != '{') return std::nullopt;  // not lf's JSON metadata
+  const auto meta = io::parse_json(text, path);
+  if (!meta.is_object() || !meta.contains(train::kMetaTextVocab)) return std::nullopt;
+  return word_vocab_from_json(meta.at(train::kMetaTextVocab), path);
+}
+
 io::Json word_vocab_json(const text::WordTokenizer& tok, int64_t context_length) {
   auto j = io::Json::object();
   j.set("kind", io::Json(std::string(kWordsKind)));

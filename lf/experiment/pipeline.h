@@ -32,6 +32,10 @@ namespace lf::experiment {
 io::Json word_vocab_json(const text::WordTokenizer& tok, int64_t context_length);
 /// Inverse of word_vocab_json; lf::Error naming `source` when malformed.
 text::WordTokenizer word_vocab_from_json(const io::Json& j, const std::string& source);
+/// The word vocabulary an lf archive embeds (meta kMetaTextVocab), e.g. for a fine-tune or a resumed
+/// run to keep its token ids; nullopt for an archive without one (a converted InterGen checkpoint,
+/// tokenizer clip). Malformed metadata is an lf::Error naming `path`.
+std::optional<text::WordTokenizer> archive_word_vocab(const std::string& path);
 
 class InterGenPipeline {
  public:

@@ -12,6 +12,7 @@
 namespace lf::motion {
 
 constexpr int64_t kNumJoints = 22;
+constexpr int64_t kRootJoint = 0;  ///< the pelvis, root of the kinematic tree
 constexpr int64_t kNumRotJoints = kNumJoints - 1;  ///< 6D rotations cover joints 1..21 (no root)
 constexpr int64_t kNumBones = 21;
 

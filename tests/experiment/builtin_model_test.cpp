@@ -133,6 +133,18 @@ TEST(BuiltinModel, ArchiveWithoutEmbeddedAssetsStillNeedsTheBpeFile) {
   }
 }
 
+// What lf train inherits when it fine-tunes or resumes: the archive's own vocabulary, ids and all.
+TEST(BuiltinModel, AnArchivesWordVocabularyIsReadBackForAFineTune) {
+  test::TempDir dir;
+  auto with = archive_word_vocab(write_archive(dir, true, torch::zeros({262}), torch::ones({262})));
+  ASSERT_TRUE(with.has_value());
+  const auto built = text::WordTokenizer::build({"two people walk | shake hands"}, kVocab);
+  EXPECT_EQ(with->vocab_size(), kVocab);
+  EXPECT_EQ(with->encode("two people shake hands"), built.encode("two people shake hands"));
+  EXPECT_EQ(with->unknown_words("two people bow"), std::vector<std::string>{"bow"});
+  EXPECT_FALSE(archive_word_vocab(write_archive(dir, false, {}, {})).has_value());
+}
+
 TEST(BuiltinModel, DamagedJsonMetadataIsAnErrorNotAnArchiveWithoutAssets) {
   test::TempDir dir;
   torch::manual_seed(3);

@@ -69,6 +69,16 @@ TEST(Heldout, ComparesSamplesWithTheHeldOutClipsByTheSameMetrics) {
   EXPECT_DOUBLE_EQ(ql.floating_ratio, 1.0);
   EXPECT_NEAR(ql.floor_height_m, 0.3, 1e-12);
   EXPECT_EQ(ql.penetration_ratio, 0.0);
+  EXPECT_EQ(ql.root_speed_mps, 0.0);
+  // Root speed: person 1 covers 1.5 m in x over 1 s (31 frames at 30 fps); person 2 only bobs up and
+  // down, which is not horizontal travel: the mean of the two is 0.75 m/s.
+  auto moving = torch::zeros({2, 31, 22, 3}, torch::kFloat64);
+  moving[0].select(-1, 0) += torch::linspace(0, 1.5, 31, torch::kFloat64).unsqueeze(1);
+  moving[1].select(-1, 0).fill_(3.0);
+  moving[1].select(-1, 1) += 0.05 * torch::sin(torch::arange(31, torch::kFloat64)).unsqueeze(1);
+  EXPECT_NEAR(motion_quality(moving, caps).root_speed_mps, 0.75, 1e-9);
+  EXPECT_NE(r.table_md.find("root speed (m/s)"), std::string::npos) << r.table_md;
+  EXPECT_GE(all.at("gt").at("root_speed_mps").as_number(), 0.0);
 }
 
 }  // namespace
