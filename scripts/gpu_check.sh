@@ -2,6 +2,8 @@
 # scripts/gpu_check.sh — build and test lf against the libtorch inside the machine's PyTorch wheel
 # (CUDA), then check CPU/CUDA agreement and run the speed sweep (scripts/gpu_bench.sh) on the GPU. Used on the GPU machine
 # (docs/building.md); needs a folder with the shared goldens/data: LF_SHARED_DIR (default ../shared).
+# LF_DEADLINE_EPOCH (seconds since the epoch) ends ctest in time for the checks after it;
+# LF_CTEST_BUDGET_S gives its length instead; LF_GPU_BENCH=0 skips the speed sweep.
 source "$(dirname "$0")/gpu_common.sh"
 # The tests' configs name their assets as ../shared/...; on a machine that has only LF_SHARED_DIR
 # (the device's .gpu_shared), link it there.
