@@ -24,7 +24,6 @@
 namespace lf::cli {
 namespace {
 
-
 void draw_loss_curve(const std::string& png, const train::TrainResult& r) {
   render::Series train_s{"train total", {}, {}}, val_s{"validation total", {}, {}};
   for (size_t i = 0; i < r.losses.size(); ++i) {
@@ -93,16 +92,15 @@ int cmd_train(int argc, char** argv) {
     const std::string& from = !cfg.resume.empty() ? cfg.resume : cfg.init_checkpoint;
     auto inherited = from.empty() ? std::nullopt : experiment::archive_word_vocab(from);
     if (inherited) {
-      const std::string& path = from;
       LF_CHECK(inherited->vocab_size() == cfg.model.clip_vocab_size,
-               "{}: embedded vocabulary has {} ids but model.clip_vocab_size is {}", path, inherited->vocab_size(),
+               "{}: embedded vocabulary has {} ids but model.clip_vocab_size is {}", from, inherited->vocab_size(),
                cfg.model.clip_vocab_size);
       std::set<std::string> unknown;
       for (const auto& c : caps)
         for (auto& w : inherited->unknown_words(c)) unknown.insert(w);
       if (!unknown.empty() && !a.quiet)
         std::fprintf(stderr, "lf train: warning: %zu caption words are not in %s's vocabulary and train as the "
-                     "unknown token: %s\n", unknown.size(), path.c_str(), join({unknown.begin(), unknown.end()}).c_str());
+                     "unknown token: %s\n", unknown.size(), from.c_str(), join({unknown.begin(), unknown.end()}).c_str());
       words = std::make_shared<text::WordTokenizer>(std::move(*inherited));
     } else {
       try {

@@ -13,7 +13,6 @@ namespace {
 
 constexpr const char* kWordsKind = "words";
 
-
 }  // namespace
 
 std::optional<text::WordTokenizer> archive_word_vocab(const std::string& path) {
