@@ -9,7 +9,8 @@
 # CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
 # a candidate from lf train; OUT defaults to out/eval_builtin; TABLES picks some of heldout
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-# walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost.
+# walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
+# walk_guidance_turn.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -18,7 +19,8 @@ OUT="${2:-out/eval_builtin}"
 shift $(( $# > 2 ? 2 : $# ))
 TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
-  walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost)
+  walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
+  walk_guidance_turn)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
 # LF_MODEL_SETS: the candidate's sizes where they differ from configs/generate/builtin.yaml, e.g.

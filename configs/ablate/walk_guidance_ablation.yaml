@@ -12,8 +12,8 @@ set:
 grid:
   - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
-  - "projection (earlier defaults): guidance.pace.bone_weight=0; guidance.pace.floor_weight=0; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final; guidance.pace.noise=fresh; guidance.adapter.frames=colliding; guidance.adapter.carry_edit=false; guidance.adapter.window=[0.7, 0.3]; guidance.adapter.num_steps=3; guidance.adapter.velocity_margin=-1"
-  - "window only (paper-literal): guidance.pace.bone_weight=0; guidance.pace.floor_weight=0; guidance.pace.opt_steps=window; guidance.pace.mode=root; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final"
+  - "projection (earlier defaults): guidance.pace.turn_weight=0; guidance.pace.bone_weight=0; guidance.pace.floor_weight=0; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final; guidance.pace.noise=fresh; guidance.adapter.frames=colliding; guidance.adapter.carry_edit=false; guidance.adapter.window=[0.7, 0.3]; guidance.adapter.num_steps=3; guidance.adapter.velocity_margin=-1"
+  - "window only (paper-literal): guidance.pace.turn_weight=0; guidance.pace.bone_weight=0; guidance.pace.floor_weight=0; guidance.pace.opt_steps=window; guidance.pace.mode=root; guidance.pace.carry_edit=false; guidance.pace.smooth_sigma=0; guidance.pace.edit_velocity=final"
   - "defaults, edit not carried: guidance.pace.carry_edit=false; guidance.adapter.carry_edit=false"
   - "defaults, root mode: guidance.pace.mode=root"
   - "defaults, no smoothing: guidance.pace.smooth_sigma=0"
@@ -25,6 +25,7 @@ variants:
   - "defaults, body terms not at the last step: guidance.pace.body_min_step=1"
   - "defaults, floor term 0.5: guidance.pace.floor_weight=0.5"
   - "defaults, adapter off: guidance.adapter.enabled=false"
+  - "defaults, no turn term: guidance.pace.turn_weight=0"
   - "defaults:"
 seeds: [0, 1, 2]
 metrics: [avg_err_m, traj_err_20cm, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]

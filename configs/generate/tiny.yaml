@@ -29,6 +29,7 @@ guidance:
     noise: fresh
     bone_weight: 0
     floor_weight: 0
+    turn_weight: 0
   # The constraint term's x0 edits, fed back through x_t, diverge on random weights just the same.
   constraints:
     carry_edit: false

@@ -86,6 +86,16 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"skeleton and floor terms: the steps k below this are left to the network (its bones and feet are then "
            "its own, not stamped)",
            lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("turn_weight", turn_weight,
+          {"turn term: at every optimised step, turn the leader's body about its root, per frame, this fraction of the "
+           "way from the heading of its own walk to the heading of the path, so that the offset that carries it along "
+           "the path has only the difference in speed to supply, not in direction (0 = off)", lf::Range{0, 1}});
+  v.field("turn_sigma", turn_sigma,
+          {"turn term: Gaussian smoothing over frames of both headings (the walk's sways within a step are not turns)",
+           lf::Range{0.5, 100}});
+  v.field("turn_max_step", turn_max_step,
+          {"turn term: the most it turns a frame at one step (radians), so that a walk heading away from the path "
+           "turns over several steps instead of flipping at one", lf::Range{0, 3.1416}});
   v.field("steer_window", steer_window,
           {"steps {hi, lo} (window_unit) where x_t is moved against the gradient, through the network, of the leader's "
            "root error in the x0 the network predicts (reconstruction guidance; the network makes the change)",

@@ -39,6 +39,9 @@ struct PaceControllerConfig : lf::Config {
   double bone_weight = 0.5;                ///< skeleton term: fraction of the way to the leader's median bone lengths per step
   double floor_weight = 0.25;              ///< floor term: fraction of the way to the lowest foot on y = 0 per step
   int64_t body_min_step = 0;               ///< skeleton and floor terms run at optimised steps k >= this (the last stay the network's)
+  double turn_weight = 1;                  ///< turn term: fraction of the way to facing along the path per step (0 = off)
+  double turn_sigma = 8;                   ///< turn term: Gaussian smoothing (frames) of the two headings
+  double turn_max_step = 0.35;             ///< turn term: at most this many radians per frame and step
   std::vector<double> steer_window{0.5, 0.0};  ///< {hi, lo} (window_unit): steps where x_t is steered through the network
   int64_t steer_num_steps = 0;             ///< steered steps, evenly spread over steer_window (0 = all of its steps)
   int64_t steer_iters = 0;                 ///< gradient steps on x_t through the network per steered step (0 = off)

@@ -68,6 +68,14 @@ torch::Tensor floor_delta(const torch::Tensor& feat, const PaceControllerConfig&
   return delta;
 }
 
+/// Per-frame forward differences of (B, T, C), the last repeated: (B, T, C).
+torch::Tensor frame_rate(const torch::Tensor& x) {
+  const int64_t T = x.size(1);
+  if (T < 2) return torch::zeros_like(x);
+  auto d = x.narrow(1, 1, T - 1) - x.narrow(1, 0, T - 1);
+  return torch::cat({d, d.narrow(1, T - 2, 1)}, 1);
+}
+
 /// The optimised root offset of one leader: root, tgt (B, T, 3) metres, mf (B, T, 3) 0/1.
 torch::Tensor optimised_offset(const PaceControllerConfig& cfg, const torch::Tensor& root, const torch::Tensor& tgt,
                                const torch::Tensor& mf) {
@@ -91,6 +99,41 @@ torch::Tensor optimised_offset(const PaceControllerConfig& cfg, const torch::Ten
 
 }  // namespace
 
+torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, const torch::Tensor& frame_w,
+                         const PaceControllerConfig& cfg, bool edit_velocity) {
+  auto pos = lf::motion::positions(feat);                                         // (B, T, 22, 3)
+  auto root = pos.select(2, 0);                                                   // (B, T, 3)
+  auto xz = torch::tensor({0, 2}, torch::TensorOptions().dtype(torch::kLong).device(feat.device()));
+  // Headings as speed-weighted unit vectors, smoothed: a slow or standing frame has a short vector
+  // and hardly turns; the sways of a step average out.
+  auto smooth = [&](const torch::Tensor& v) { return lf::motion::gaussian_filter(v, cfg.turn_sigma, 1); };
+  auto own = smooth(frame_rate(root.index_select(-1, xz)));                       // (B, T, 2) m/frame
+  auto path = smooth(frame_rate(tgt.index_select(-1, xz)) * frame_w);             // (B, T, 2)
+  auto own_a = torch::atan2(own.select(-1, 1), own.select(-1, 0));                // (B, T)
+  auto path_a = torch::atan2(path.select(-1, 1), path.select(-1, 0));
+  auto d = path_a - own_a;
+  d = torch::atan2(torch::sin(d), torch::cos(d));                                 // wrapped to (-pi, pi]
+  // Weight: each heading counts in full from kFullRate up, less below (a near-standing walk's heading
+  // is noise); constrained frames only; at most turn_max_step per step, so that a walk heading away
+  // from the path turns over several steps rather than flipping at one.
+  constexpr double kFullRate = 0.01;                                               // m/frame (0.3 m/s)
+  const double max_turn = cfg.turn_max_step;
+  auto sure = (own.norm(2, -1) / kFullRate).clamp_max(1.0) * (path.norm(2, -1) / kFullRate).clamp_max(1.0);
+  auto theta = (d * sure * frame_w.squeeze(-1) * cfg.turn_weight).clamp(-max_turn, max_turn).unsqueeze(-1);  // (B, T, 1)
+  auto c = torch::cos(theta), s = torch::sin(theta);
+  auto rel = pos - root.unsqueeze(2);                                             // (B, T, 22, 3)
+  auto rx = rel.select(-1, 0), rz = rel.select(-1, 2);
+  auto turned = torch::stack({rx * c - rz * s, rel.select(-1, 1), rx * s + rz * c}, -1);  // about the vertical axis
+  auto dpos = turned - rel;                                                       // (B, T, 22, 3)
+  auto delta = torch::zeros_like(feat);                                           // (B, T, 262)
+  lf::motion::positions(delta).copy_(dpos);
+  if (edit_velocity) {  // v[t] = p[t+1] - p[t]: the velocities change by the change's rate
+    auto flat = dpos.flatten(2);                                                  // (B, T, 66)
+    lf::motion::velocities(delta).copy_(frame_rate(flat).view_as(dpos));
+  }
+  return delta;
+}
+
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in) {
   LF_CHECK(in.size() == kNumInputs, "pace_edit: got {} inputs, expected {}", in.size(), kNumInputs);
@@ -106,9 +149,11 @@ TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>
   auto x0 = x0_in.clone();                                                        // (B, T, 524)
   for (int64_t p : leaders) {
     auto xl = person_part(x0, p);                                                      // (B, T, 262) view
-    auto root = st.denormalize(xl).narrow(-1, 0, kCoords).detach();              // (B, T, 3)
     auto tgt = points.select(1, p);
     auto mf = mask.select(1, p).to(torch::kFloat32);
+    if (cfg.turn_weight > 0)  // first, so that the path offset below carries the turned body
+      xl.add_(turn_delta(st.denormalize(xl), tgt, mf.amax(-1, true), cfg, rigid && flags.edit_velocity) / std_all);
+    auto root = st.denormalize(xl).narrow(-1, 0, kCoords).detach();              // (B, T, 3)
     auto off_final = optimised_offset(cfg, root, tgt, mf);
     // A smooth offset over frames (normalised: a lone constrained frame keeps its correction),
     // scaled down after the window so that the network's own late x0 is kept.

@@ -33,6 +33,16 @@ struct PaceEditFlags {
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in);
 
+/// The turn term: feat (B, T, 262) the leader's denormalised x0, tgt (B, T, 3) its target root path
+/// (metres), frame_w (B, T, 1) 1 on constrained frames. Per frame, the yaw from the heading of the
+/// leader's own root velocity to the heading of the path's (both smoothed by turn_sigma, each weighted
+/// by its speed so that standing frames do not turn), times turn_weight, turns every joint about the
+/// root (the root stays); the velocity channels follow the positions' change when edit_velocity.
+/// Returns the (B, T, 262) change. A planted foot of a body turned to face along the path moves at
+/// the difference of the two speeds instead of the difference of the two velocity vectors.
+torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, const torch::Tensor& frame_w,
+                         const PaceControllerConfig& cfg, bool edit_velocity);
+
 /// pace_edit graphed on CUDA (eager elsewhere), one per (config, leaders, flags, device) in the
 /// process; `status` is set to its graph status.
 TensorListFn graphed_pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,

@@ -4,7 +4,7 @@
 // floor and skeleton terms it floats, which hides skating from the skating ratio), sliding less than
 // when the path is stamped onto x0 (the projection settings); on the zigzag, where this model's pair
 // collides without the adapter, the adapter cuts the penetrating frames by half or more and leaves
-// the leader's error as it was.
+// the leader's error as it was; on the figure eight the turn term cuts the leader's slide.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -23,7 +23,7 @@ double num(const io::Json& m, const char* key) { return m.at(key).as_number(); }
 /// The projection settings (lf's earlier defaults): x0 stamped onto the path at every step.
 const std::vector<std::string> kProjection = {
     "guidance.pace.carry_edit=false", "guidance.pace.smooth_sigma=0", "guidance.pace.edit_velocity=final",
-    "guidance.pace.noise=fresh", "guidance.adapter.enabled=false"};
+    "guidance.pace.noise=fresh", "guidance.pace.turn_weight=0", "guidance.adapter.enabled=false"};
 
 TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWhole) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/s_curve.csv") + "]";
@@ -47,14 +47,31 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWhole) {
   line("stamped (projection)", ms);
   EXPECT_GT(num(mt, "avg_err_m"), 0.5);                          // the model alone does not walk this path
   EXPECT_LE(num(mg, "avg_err_m"), 0.10);                         // guided, it does ...
-  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.015);         // ... with its skeleton whole (1.1 cm measured)
-  EXPECT_GE(num(mg, "leader_foot_contact_ratio"), 0.75);         // ... and its feet on the floor (0.83)
+  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.015);         // ... with its skeleton whole (1.15 cm measured)
+  EXPECT_GE(num(mg, "leader_foot_contact_ratio"), 0.75);         // ... and its feet on the floor (0.80)
   EXPECT_LE(num(mg, "leader_foot_skating_ratio"), 1.5 * num(mt, "leader_foot_skating_ratio") + 0.05);
   // Without the floor and skeleton terms the leader floats (fewer contacts: the skating ratio sees
   // less) and stretches; stamping the path slides more than the defaults.
   EXPECT_LE(num(mf, "leader_foot_contact_ratio"), num(mg, "leader_foot_contact_ratio") - 0.2);
   EXPECT_GE(num(mf, "leader_bone_length_std_m"), 1.6 * num(mg, "leader_bone_length_std_m"));
   EXPECT_GT(num(ms, "leader_foot_skating_ratio"), num(mg, "leader_foot_skating_ratio") + 0.05);
+}
+
+// The turn term (guidance.pace.turn_weight): on the figure eight, whose turns this model's own walk
+// does not follow, the leader turned to face along the path slides less than the one only carried
+// there, on the path either way (docs/guidance.md "Turning the body to face along the path").
+TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEight) {
+  const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/figure_eight.csv") + "]";
+  auto cfg_turned = builtin({tr}), cfg_carried = builtin({tr, "guidance.pace.turn_weight=0"});
+  const auto turned = generate(cfg_turned).metrics;
+  const auto carried = generate(cfg_carried).metrics;
+  std::printf("[guidance] figure eight: skate %.3f turned vs %.3f carried, err %.3f vs %.3f m\n",
+              num(turned, "leader_foot_skating_ratio"), num(carried, "leader_foot_skating_ratio"),
+              num(turned, "avg_err_m"), num(carried, "avg_err_m"));
+  EXPECT_LE(num(turned, "leader_foot_skating_ratio"), num(carried, "leader_foot_skating_ratio") - 0.05);
+  EXPECT_LE(num(turned, "avg_err_m"), 0.12);
+  EXPECT_LE(num(carried, "avg_err_m"), 0.12);
+  EXPECT_LE(num(turned, "leader_bone_length_std_m"), 0.015);
 }
 
 TEST(BuiltinGuidance, TheAdapterCutsTheCollisionsOfTheZigzag) {

@@ -42,9 +42,10 @@ struct Case {
   torch::Tensor leader(const torch::Tensor& x) const { return norm.denormalize(x.narrow(-1, 0, kFeatDim)); }  // (1, T, 262)
 };
 
-PaceControllerConfig plain() {  // the offset alone: no smoothing, no body terms
+PaceControllerConfig plain() {  // the offset alone: no smoothing, no body or turn terms
   PaceControllerConfig c;
   c.smooth_sigma = 0;
+  c.turn_weight = 0;
   c.bone_weight = 0;
   c.floor_weight = 0;
   return c;
@@ -101,6 +102,67 @@ TEST(PaceEdit, TheFlagsScaleTheLateOffsetKeepVelocitiesAndGateTheBodyTerms) {
   const auto body = pace_edit(cfg, {0}, PaceEditFlags{}, k.inputs())[0];
   EXPECT_LT((gated - full).abs().max().item<double>(), 1e-6);
   EXPECT_GT((body - full).abs().max().item<double>(), 1e-3);
+}
+
+// A leader whose own walk heads along +x, with its left toe planted (static in the world), and a
+// path along +z at the same speed. Carried onto the path by the offset alone, the planted toe slides
+// at the sum of the two velocity vectors (sqrt 2 x the speed); with the turn term the body first
+// turns to face along the path, and the toe then stays where it is.
+TEST(PaceEdit, TheTurnTermFacesTheWalkAlongThePathSoAPlantedFootStays) {
+  constexpr int64_t T = 41, kToe = 10;
+  constexpr double kRate = 0.03;  // m/frame: 0.9 m/s
+  auto feat = torch::zeros({1, T, kFeatDim});
+  auto t = torch::arange(T, torch::kFloat32);
+  auto pos = lf::motion::positions(feat);                                          // (1, T, 22, 3) view
+  pos.select(-1, 1).fill_(0.9);
+  pos.select(-1, 0).copy_((t * kRate).unsqueeze(-1).expand({T, 22}).unsqueeze(0));  // every joint with the root ...
+  pos.select(2, kToe).select(-1, 0).fill_(kRate * (T - 1) / 2.0);                 // ... but the toe, planted
+  pos.select(2, kToe).select(-1, 1).fill_(0.02);
+  auto x0 = torch::cat({feat, feat}, -1);                                          // (1, T, 524); stats 0 / 1
+  auto root = pos.select(2, 0)[0];                                                 // (T, 3)
+  auto path = torch::stack({torch::zeros({T}), torch::full({T}, 0.9f), t * kRate}, -1);  // along +z
+  auto points = torch::stack({path, path}).unsqueeze(0);                           // (1, 2, T, 3)
+  auto mask = torch::zeros_like(points, torch::kBool);
+  mask.select(1, 0).select(-1, 0).fill_(true);
+  mask.select(1, 0).select(-1, 2).fill_(true);
+  const TensorList in{x0, x0, torch::full({1}, kSqrtAbar), points, mask, torch::zeros({kFeatDim}), torch::ones({kFeatDim})};
+  auto toe_speed = [&](const torch::Tensor& x) {  // mean horizontal toe displacement per frame, inner frames
+    auto toe = lf::motion::positions(x.narrow(-1, 0, kFeatDim))[0].select(1, kToe).narrow(0, 10, T - 20);
+    auto d = toe.narrow(0, 1, toe.size(0) - 1) - toe.narrow(0, 0, toe.size(0) - 1);
+    return d.index_select(-1, torch::tensor({0, 2})).norm(2, -1).mean().item<double>();
+  };
+  auto cfg = plain();
+  const auto carried = pace_edit(cfg, {0}, PaceEditFlags{}, in)[0];
+  cfg.turn_weight = 1;
+  cfg.turn_sigma = 3;
+  cfg.turn_max_step = M_PI;  // the whole quarter turn at once
+  const auto turned = pace_edit(cfg, {0}, PaceEditFlags{}, in)[0];
+  EXPECT_NEAR(toe_speed(carried), kRate * std::sqrt(2.0), 1e-4);
+  EXPECT_LT(toe_speed(turned), 0.05 * kRate);
+  // Both put the root on the path; the turn changes the body about the root, not the root.
+  for (const auto& x : {carried, turned}) {
+    auto r = lf::motion::positions(x.narrow(-1, 0, kFeatDim))[0].select(1, 0);    // (T, 3)
+    EXPECT_LT((r - path).index_select(-1, torch::tensor({0, 2})).abs().max().item<double>(), 1e-5);
+  }
+  // The toe, 0.6 m ahead of the root at frame 0 along +x, is 0.6 m ahead along +z after the turn.
+  auto toe0 = lf::motion::positions(turned.narrow(-1, 0, kFeatDim))[0][10][kToe] - path[10];
+  EXPECT_NEAR(toe0[0].item<double>(), 0.0, 1e-4);
+  EXPECT_NEAR(toe0[2].item<double>(), kRate * ((T - 1) / 2.0 - 10), 1e-4);
+  // Half the weight turns half the way (45 degrees at an inner frame); a leader standing still
+  // has no heading of its own and is not turned.
+  cfg.turn_weight = 0.5;
+  auto half = turn_delta(feat, path.unsqueeze(0), torch::ones({1, T, 1}), cfg, true);
+  auto rel = (pos.select(2, kToe) - pos.select(2, 0))[0][20];                      // (3)
+  auto moved = lf::motion::positions(half)[0][20][kToe];
+  const double a = M_PI / 4;
+  EXPECT_NEAR(moved[0].item<double>(), rel[0].item<double>() * (std::cos(a) - 1), 1e-5);
+  EXPECT_NEAR(moved[2].item<double>(), rel[0].item<double>() * std::sin(a), 1e-5);
+  cfg.turn_max_step = 0.1;  // ... and a step turns at most turn_max_step
+  auto capped = lf::motion::positions(turn_delta(feat, path.unsqueeze(0), torch::ones({1, T, 1}), cfg, true))[0][20][kToe];
+  EXPECT_NEAR(capped[2].item<double>(), rel[0].item<double>() * std::sin(0.1), 1e-5);
+  auto still = feat.clone();
+  lf::motion::positions(still).select(-1, 0).fill_(1.0);
+  EXPECT_LT(turn_delta(still, path.unsqueeze(0), torch::ones({1, T, 1}), cfg, true).abs().max().item<double>(), 1e-7);
 }
 
 TEST(PaceEdit, OnCudaTheGraphedEditGivesTheEagerNumbers) {

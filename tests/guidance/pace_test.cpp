@@ -133,6 +133,7 @@ GuidanceConfig projection_config() {
   g.pace.late_scale = 1;
   g.pace.edit_velocity = "final";
   g.pace.noise = "fresh";
+  g.pace.turn_weight = 0;
   g.adapter.frames = "colliding";
   g.adapter.carry_edit = false;
   g.adapter.window = {0.7, 0.3};

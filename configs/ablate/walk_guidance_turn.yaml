@@ -1,0 +1,22 @@
+# The turn term (docs/guidance.md "Turning the body to face along the path"): leader 1 on the four
+# walking paths at 0.6 m/s (this model's own walk for the prompt; configs/trajectories/walk/slow/) and
+# at full size (1.3-1.7 m/s), the defaults (turn_weight 1) against no turn term and other settings, seeds 0-2:
+#   lf ablate --config configs/ablate/walk_guidance_turn.yaml --out out/eval_builtin/walk_guidance_turn
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/slow/s_curve_0.6.csv] | [configs/trajectories/walk/slow/figure_eight_0.6.csv] | [configs/trajectories/walk/slow/spiral_0.6.csv] | [configs/trajectories/walk/slow/zigzag_0.6.csv] | [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "no turn term: guidance.pace.turn_weight=0"
+  - "turn 1.0 (defaults):"
+  - "turn 0.5: guidance.pace.turn_weight=0.5"
+  - "turn 1.0, 0.7 rad a step: guidance.pace.turn_max_step=0.7"
+  - "turn 1.0, headings smoothed 15: guidance.pace.turn_sigma=15"
+  - "turn 1.0, offset smoothed 15: guidance.pace.smooth_sigma=15"
+seeds: [0, 1, 2]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
+plot_axis: trajectory
