@@ -103,12 +103,14 @@ torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, co
                          const PaceControllerConfig& cfg, bool edit_velocity) {
   auto pos = lf::motion::positions(feat);                                         // (B, T, 22, 3)
   auto root = pos.select(2, 0);                                                   // (B, T, 3)
-  auto xz = torch::tensor({0, 2}, torch::TensorOptions().dtype(torch::kLong).device(feat.device()));
+  // Horizontal (x, z) parts without an index tensor: nothing is copied from the host, so the term
+  // can be captured in the CUDA graph.
+  auto xz = [](const torch::Tensor& v) { return torch::stack({v.select(-1, 0), v.select(-1, 2)}, -1); };
   // Headings as speed-weighted unit vectors, smoothed: a slow or standing frame has a short vector
   // and hardly turns; the sways of a step average out.
   auto smooth = [&](const torch::Tensor& v) { return lf::motion::gaussian_filter(v, cfg.turn_sigma, 1); };
-  auto own = smooth(frame_rate(root.index_select(-1, xz)));                       // (B, T, 2) m/frame
-  auto path = smooth(frame_rate(tgt.index_select(-1, xz)) * frame_w);             // (B, T, 2)
+  auto own = smooth(frame_rate(xz(root)));                                        // (B, T, 2) m/frame
+  auto path = smooth(frame_rate(xz(tgt)) * frame_w);                              // (B, T, 2)
   auto own_a = torch::atan2(own.select(-1, 1), own.select(-1, 0));                // (B, T)
   auto path_a = torch::atan2(path.select(-1, 1), path.select(-1, 0));
   auto d = path_a - own_a;
