@@ -89,7 +89,7 @@ bool load_cell(const fs::path& file, const AblateCell& c, const std::vector<int6
            file.string());
   for (const auto& kv : j.at("values").as_object()) {
     auto& dst = (*values)[kv.first];
-    for (const auto& x : kv.second.as_array()) dst.push_back(x.as_number());
+    for (const auto& x : kv.second.as_array()) dst.push_back(x.as_number_or_nan());  // a diverged sample: NaN
   }
   return true;
 }
@@ -261,7 +261,7 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
         out[prefix + kv.first].push_back(v.as_number());
       } else if (v.is_array() && !v.as_array().empty() && v[0].is_number()) {
         double s = 0;
-        for (const auto& x : v.as_array()) s += x.as_number();
+        for (const auto& x : v.as_array()) s += x.as_number_or_nan();
         out[prefix + kv.first].push_back(s / static_cast<double>(v.as_array().size()));
       }
     }
@@ -357,7 +357,7 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
       for (const auto& kv : done.at("values").as_object()) {
         if (!r.values.count(kv.first)) continue;
         auto& dst = r.values[kv.first][i];
-        for (const auto& x : kv.second.as_array()) dst.push_back(x.as_number());
+        for (const auto& x : kv.second.as_array()) dst.push_back(x.as_number_or_nan());  // a diverged sample: NaN
       }
     }
   }

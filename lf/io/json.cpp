@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <cstdlib>
 
 #include "lf/core/error.h"
@@ -238,6 +239,9 @@ bool Json::as_bool() const {
 double Json::as_number() const {
   LF_CHECK(type_ == Type::kNumber, "JSON value: expected a number, got {}", type_name(type_));
   return num_;
+}
+double Json::as_number_or_nan() const {
+  return type_ == Type::kNull ? std::numeric_limits<double>::quiet_NaN() : as_number();
 }
 int64_t Json::as_int() const {
   double d = as_number();

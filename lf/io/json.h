@@ -45,6 +45,9 @@ class Json {
   // Typed access; throws lf::Error "<what>: expected <type>" on mismatch.
   bool as_bool() const;
   double as_number() const;
+  /// A number, or NaN for null: dump() writes a non-finite number as null (JSON has no NaN), so a
+  /// diverged sample's metric reads back as what it was.
+  double as_number_or_nan() const;
   int64_t as_int() const;
   const std::string& as_string() const;
   const Array& as_array() const;

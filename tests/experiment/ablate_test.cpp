@@ -3,6 +3,9 @@
 // tests/apps/cli_test.cpp.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "lf/core/error.h"
 #include "lf/experiment/ablate.h"
 #include "lf/experiment/tables.h"
@@ -99,6 +102,21 @@ TEST(Ablate, MetricValuesPerSampleAndPersonMeans) {
   auto g = metric_values(two, 4.0, 1);
   EXPECT_EQ(g.at("group_penetration_frames"), (std::vector<double>{7}));
   EXPECT_EQ(g.at("avg_err_m").size(), 2u);
+}
+
+// A diverged sample's metrics are NaN; JSON writes them as null, and the cell results read back
+// (resume, and the gather of every run) as NaN instead of stopping the ablation with an error.
+TEST(Ablate, ANonFiniteMetricReadsBackAsNaN) {
+  io::Json m = io::Json::object();
+  m.set("avg_err_m", std::numeric_limits<double>::quiet_NaN());
+  auto v = metric_values(m, 1.0, 1);
+  ASSERT_EQ(v.at("avg_err_m").size(), 1u);
+  EXPECT_TRUE(std::isnan(v.at("avg_err_m")[0]));
+  auto back = io::parse_json(io::Json::array_of(v.at("avg_err_m")).dump(), "cell values");
+  EXPECT_TRUE(back[0].is_null());  // JSON has no NaN
+  EXPECT_TRUE(std::isnan(back[0].as_number_or_nan()));
+  EXPECT_THROW(back[0].as_number(), Error);
+  EXPECT_EQ(io::Json(0.25).as_number_or_nan(), 0.25);
 }
 
 TEST(Tables, IntervalFormat) {
