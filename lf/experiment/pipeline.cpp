@@ -16,9 +16,7 @@ constexpr const char* kWordsKind = "words";
 }  // namespace
 
 std::optional<text::WordTokenizer> archive_word_vocab(const std::string& path) {
-  const std::string text = io::load_tensor_archive_meta(path);
-  if (text.empty() || text.front() != '{') return std::nullopt;  // not lf's JSON metadata
-  const auto meta = io::parse_json(text, path);
+  const io::Json meta = io::load_tensor_archive_json(path);
   if (!meta.is_object() || !meta.contains(train::kMetaTextVocab)) return std::nullopt;
   return word_vocab_from_json(meta.at(train::kMetaTextVocab), path);
 }
@@ -57,18 +55,7 @@ InterGenPipeline::InterGenPipeline(const model::ModelConfig& cfg, const std::str
     } catch (const Error& e) {
       throw Error(fmt::format("{}: checkpoint does not match the model config: {}", checkpoint, e.what()));
     }
-    std::string meta_text = io::load_tensor_archive_meta(checkpoint);
-    io::Json meta;
-    if (!meta_text.empty() && meta_text.front() == '{') {
-      // lf writes JSON meta; one that starts like JSON and does not parse is damaged, not "no embedded
-      // assets" (that would silently read other vocabulary / statistics files instead).
-      try {
-        meta = io::parse_json(meta_text, checkpoint);
-      } catch (const Error& e) {
-        throw Error(fmt::format("{}: the archive's metadata is not valid JSON (a damaged or hand-edited archive; "
-                                "re-download or re-convert it): {}", checkpoint, e.what()));
-      }
-    }
+    const io::Json meta = io::load_tensor_archive_json(checkpoint);
     if (meta.is_object() && meta.contains(train::kMetaTextVocab)) {
       words_.emplace(word_vocab_from_json(meta.at(train::kMetaTextVocab), checkpoint));
       LF_CHECK(words_->vocab_size() == cfg.clip_vocab_size,

@@ -9,6 +9,7 @@
 #include "lf/guidance/steer.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
+#include "lf/motion/temporal.h"
 
 namespace lf::guidance {
 namespace {
@@ -41,19 +42,10 @@ torch::Tensor offset_delta(const torch::Tensor& offset, bool rigid) {
     return torch::zeros(shape, offset.options());
   };
   if (!rigid) return torch::cat({offset, zeros_of(kFeatDim - kCoords)}, -1);  // (..., T, 262)
-  const int64_t T = offset.size(-2);
   std::vector<int64_t> rep(static_cast<size_t>(offset.dim()), 1);
   rep.back() = kJoints;
   auto pos_d = offset.repeat(rep);                                           // (..., T, 66)
-  torch::Tensor vel_off;                                                     // (..., T, 3)
-  if (T > 1) {
-    auto diff = offset.narrow(-2, 1, T - 1) - offset.narrow(-2, 0, T - 1);   // (..., T-1, 3)
-    auto last = diff.narrow(-2, T - 2, 1);                                   // (..., 1, 3) the offset keeps its last rate
-    vel_off = torch::cat({diff, last}, -2);
-  } else {
-    vel_off = offset * 0;
-  }
-  auto vel_d = vel_off.repeat(rep);                                          // (..., T, 66)
+  auto vel_d = lf::motion::frame_rate(offset, -2).repeat(rep);              // (..., T, 66)
   const int64_t rest = kFeatDim - 2 * kJoints * kCoords;
   return torch::cat({pos_d, vel_d, zeros_of(rest)}, -1);                     // (..., T, 262)
 }

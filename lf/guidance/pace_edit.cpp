@@ -10,6 +10,7 @@
 #include "lf/io/yaml_config.h"
 #include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
+#include "lf/motion/skeleton.h"
 #include "lf/motion/temporal.h"
 
 namespace lf::guidance {
@@ -68,14 +69,6 @@ torch::Tensor floor_delta(const torch::Tensor& feat, const PaceControllerConfig&
   return delta;
 }
 
-/// Per-frame forward differences of (B, T, C), the last repeated: (B, T, C).
-torch::Tensor frame_rate(const torch::Tensor& x) {
-  const int64_t T = x.size(1);
-  if (T < 2) return torch::zeros_like(x);
-  auto d = x.narrow(1, 1, T - 1) - x.narrow(1, 0, T - 1);
-  return torch::cat({d, d.narrow(1, T - 2, 1)}, 1);
-}
-
 /// The optimised root offset of one leader: root, tgt (B, T, 3) metres, mf (B, T, 3) 0/1.
 torch::Tensor optimised_offset(const PaceControllerConfig& cfg, const torch::Tensor& root, const torch::Tensor& tgt,
                                const torch::Tensor& mf) {
@@ -102,15 +95,15 @@ torch::Tensor optimised_offset(const PaceControllerConfig& cfg, const torch::Ten
 torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, const torch::Tensor& frame_w,
                          const PaceControllerConfig& cfg, bool edit_velocity) {
   auto pos = lf::motion::positions(feat);                                         // (B, T, 22, 3)
-  auto root = pos.select(2, 0);                                                   // (B, T, 3)
+  auto root = pos.select(2, lf::motion::kRootJoint);                              // (B, T, 3)
   // Horizontal (x, z) parts without an index tensor: nothing is copied from the host, so the term
   // can be captured in the CUDA graph.
   auto xz = [](const torch::Tensor& v) { return torch::stack({v.select(-1, 0), v.select(-1, 2)}, -1); };
   // Headings as speed-weighted unit vectors, smoothed: a slow or standing frame has a short vector
   // and hardly turns; the sways of a step average out.
   auto smooth = [&](const torch::Tensor& v) { return lf::motion::gaussian_filter(v, cfg.turn_sigma, 1); };
-  auto own = smooth(frame_rate(xz(root)));                                        // (B, T, 2) m/frame
-  auto path = smooth(frame_rate(xz(tgt)) * frame_w);                              // (B, T, 2)
+  auto own = smooth(lf::motion::frame_rate(xz(root), 1));                         // (B, T, 2) m/frame
+  auto path = smooth(lf::motion::frame_rate(xz(tgt), 1) * frame_w);               // (B, T, 2)
   auto own_a = torch::atan2(own.select(-1, 1), own.select(-1, 0));                // (B, T)
   auto path_a = torch::atan2(path.select(-1, 1), path.select(-1, 0));
   auto d = path_a - own_a;
@@ -131,7 +124,7 @@ torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, co
   lf::motion::positions(delta).copy_(dpos);
   if (edit_velocity) {  // v[t] = p[t+1] - p[t]: the velocities change by the change's rate
     auto flat = dpos.flatten(2);                                                  // (B, T, 66)
-    lf::motion::velocities(delta).copy_(frame_rate(flat).view_as(dpos));
+    lf::motion::velocities(delta).copy_(lf::motion::frame_rate(flat, 1).view_as(dpos));
   }
   return delta;
 }

@@ -56,6 +56,17 @@ std::string load_tensor_archive_meta(const std::string& path) {
   return v.isString() ? v.toStringRef() : "";
 }
 
+Json load_tensor_archive_json(const std::string& path) {
+  const std::string text = load_tensor_archive_meta(path);
+  if (text.empty() || text.front() != '{') return Json();
+  try {
+    return parse_json(text, path);
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: the archive's metadata is not valid JSON (a damaged or hand-edited archive; "
+                            "re-download or re-convert it): {}", path, e.what()));
+  }
+}
+
 void save_tensor_archive(const std::string& path, const TensorMap& tensors, const std::string& meta_json) {
   c10::impl::GenericDict dict(c10::StringType::get(), c10::TensorType::get());
   for (const auto& [name, t] : tensors) {

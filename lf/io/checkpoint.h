@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "lf/io/json.h"
+
 namespace lf::io {
 
 /// Ordered name -> tensor list (archive / checkpoint order).
@@ -22,6 +24,12 @@ TensorMap load_tensor_archive(const std::string& path);
 
 /// Reads the `meta` string attribute of a tensor archive ("" if absent).
 std::string load_tensor_archive_meta(const std::string& path);
+
+/// The `meta` attribute parsed as JSON, as lf writes it; null for an archive whose meta is absent
+/// or is not JSON (another tool's, a converted InterGen checkpoint). Meta that starts like JSON and
+/// does not parse is an lf::Error naming the file (a damaged archive, not one without metadata:
+/// reading it as "nothing embedded" would silently take other files instead).
+Json load_tensor_archive_json(const std::string& path);
 
 /// Writes `tensors` (moved to CPU) and `meta_json` as a tensor archive, atomically
 /// (temp file + rename). Duplicate names are an lf::Error.

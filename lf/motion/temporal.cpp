@@ -56,6 +56,14 @@ torch::Tensor gaussian_filter(const torch::Tensor& x, double sigma_frames, int64
   return out.reshape(shape).movedim(-1, d);
 }
 
+torch::Tensor frame_rate(const torch::Tensor& x, int64_t dim) {
+  LF_CHECK(x.dim() >= 1, "frame_rate: got a 0-dim tensor");
+  const int64_t T = x.size(dim);
+  if (T < 2) return torch::zeros_like(x);
+  auto d = x.narrow(dim, 1, T - 1) - x.narrow(dim, 0, T - 1);
+  return torch::cat({d, d.narrow(dim, T - 2, 1)}, dim);
+}
+
 torch::Tensor masked_gaussian_filter(const torch::Tensor& x, const torch::Tensor& weight, double sigma_frames,
                                      int64_t dim) {
   auto w = weight.to(x.scalar_type()).expand_as(x);

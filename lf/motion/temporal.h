@@ -1,6 +1,7 @@
 // lf/motion/temporal.h — filters along the frame axis shared by the data cleaning (Kinect jitter,
 // lf/data/cleanup.h) and the guidance terms (smooth per-frame offsets, lf/guidance): a centred
-// Gaussian with edge replication, and its normalised form for offsets known on some frames only.
+// Gaussian with edge replication, its normalised form for offsets known on some frames only, and
+// per-frame rates.
 #pragma once
 
 #include <torch/torch.h>
@@ -16,6 +17,10 @@ constexpr double kGaussianRadiusSigmas = 3.0;
 /// copy). Any shape and floating dtype; the kernel is normalised to sum 1, so constants and (away
 /// from the ends) linear ramps pass unchanged.
 torch::Tensor gaussian_filter(const torch::Tensor& x, double sigma_frames, int64_t dim = 0);
+
+/// Per-frame rates along `dim` (frames): r[t] = x[t+1] − x[t], the last frame keeping the rate before
+/// it (zeros for a single frame) — how lf's velocity channels follow a position change. Same shape as x.
+torch::Tensor frame_rate(const torch::Tensor& x, int64_t dim);
 
 /// Smooths values known where `weight` > 0 (weight broadcastable to x, e.g. a 0/1 frame mask):
 /// filter(x · w) / max(filter(w), peak), peak = the kernel's centre weight. With every frame known

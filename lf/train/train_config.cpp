@@ -1,6 +1,6 @@
 // lf/train/train_config.cpp — the training configs' field lists and checks (OptimConfig,
 // LossWeightsConfig, TrainConfig; trainer.h), the learning-rate schedule they describe and the
-// statistics an archive's metadata carries.
+// statistics an archive's metadata carries (written and read).
 #include "lf/train/trainer.h"
 
 #include <torch/version.h>
@@ -89,6 +89,17 @@ double learning_rate(const OptimConfig& o, int64_t s, int64_t steps) {
   double f = o.cosine ? 0.5 * (1 + std::cos(kPi * static_cast<double>(s) / static_cast<double>(steps))) : 1.0;
   if (o.warmup_steps > 0) f *= std::min(1.0, static_cast<double>(s + 1) / static_cast<double>(o.warmup_steps));
   return o.lr * f;
+}
+
+io::Json normalizer_json(const motion::Normalizer& norm) {
+  auto stats = io::Json::object();
+  for (const auto& [name, t] : {std::make_pair("mean", norm.mean()), std::make_pair("std", norm.std())}) {
+    auto arr = io::Json::array();
+    auto c = t.to(torch::kCPU).to(torch::kFloat64).contiguous();  // (262,)
+    for (int64_t i = 0; i < c.numel(); ++i) arr.push_back(io::Json(c.data_ptr<double>()[i]));
+    stats.set(name, arr);
+  }
+  return stats;
 }
 
 std::optional<motion::Normalizer> embedded_normalizer(const io::Json& meta, const std::string& source) {

@@ -40,14 +40,6 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// The statistics an lf archive embeds; nullopt for an archive without lf's JSON metadata (a
-// converted InterGen checkpoint) or without them.
-std::optional<motion::Normalizer> archive_normalizer(const std::string& path) {
-  const std::string text = io::load_tensor_archive_meta(path);
-  if (text.empty() || text.front() != '{') return std::nullopt;
-  return embedded_normalizer(io::parse_json(text, path), path);
-}
-
 }  // namespace
 
 std::pair<torch::Tensor, torch::Tensor> feature_stats(const std::vector<data::InterHumanBatch>& batches,
@@ -232,13 +224,12 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Gro
   // Statistics: a resumed run reuses those beside its checkpoint; else stats_dir; else those embedded
   // in init_checkpoint (a fine-tune keeps the normalisation its weights were trained in); else the data.
   fs::path stats_dir = !s.cfg.resume.empty() ? fs::path(s.cfg.resume).parent_path() : fs::path(s.cfg.stats_dir);
-  std::optional<motion::Normalizer> inherited;
-  if (s.cfg.resume.empty() && s.cfg.stats_dir.empty() && !s.cfg.init_checkpoint.empty())
-    inherited = archive_normalizer(s.cfg.init_checkpoint);
+  const std::string& init_ckpt = s.cfg.init_checkpoint;
   if (!s.cfg.resume.empty() || !s.cfg.stats_dir.empty()) {
     s.norm = motion::Normalizer::from_files((stats_dir / "global_mean.npy").string(),
                                             (stats_dir / "global_std.npy").string());
-  } else if (inherited) {
+  } else if (auto inherited = init_ckpt.empty() ? std::nullopt
+                                                : embedded_normalizer(io::load_tensor_archive_json(init_ckpt), init_ckpt)) {
     s.norm = std::move(*inherited);
   } else {
     auto gen = make_generator(static_cast<uint64_t>(s.cfg.seed) * kSeedStride + kValSeedOffset + 1);
@@ -249,7 +240,7 @@ Trainer::Trainer(TrainConfig cfg, TokenizeFn tokenize, std::shared_ptr<dist::Gro
     s.norm = motion::Normalizer(mean, std);
   }
   if (!s.cfg.resume.empty()) {
-    auto meta = io::parse_json(io::load_tensor_archive_meta(s.cfg.resume), s.cfg.resume);
+    const auto meta = io::load_tensor_archive_json(s.cfg.resume);
     LF_CHECK(meta.is_object() && meta.contains("format") && meta.at("format").as_string() == kFormat,
              "{}: not a checkpoint written by lf train (no '{}' metadata)", s.cfg.resume, kFormat);
     s.step = meta.at("step").as_int();
@@ -361,16 +352,7 @@ std::string Trainer::save_checkpoint(const std::string& stem) {
   meta.set("model_config", io::Json(io::to_yaml(s.cfg.model)));
   meta.set("ema", io::Json(!s.ema.empty()));
   for (const auto& [k, v] : s.extra_meta) meta.set(k, v);
-  if (s.cfg.tokenizer == "words") {
-    auto stats = io::Json::object();
-    for (const auto& [name, t] : {std::make_pair("mean", s.norm->mean()), std::make_pair("std", s.norm->std())}) {
-      auto arr = io::Json::array();
-      auto c = t.to(torch::kCPU).to(torch::kFloat64).contiguous();  // (262,)
-      for (int64_t i = 0; i < c.numel(); ++i) arr.push_back(io::Json(c.data_ptr<double>()[i]));
-      stats.set(name, arr);
-    }
-    meta.set(kMetaNormalizer, stats);
-  }
+  if (s.cfg.tokenizer == "words") meta.set(kMetaNormalizer, normalizer_json(*s.norm));
   std::string model_path = base.string() + ".pt";
   io::save_tensor_archive(model_path, io::module_state(*s.net), meta.dump());
   torch::save(*s.opt, base.string() + ".optim.pt");

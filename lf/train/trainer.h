@@ -57,6 +57,8 @@ inline constexpr const char* kMetaNormalizer = "normalizer";
 /// float32); nullopt when the archive has none (not lf's JSON, or no such key). A key that is
 /// there but malformed is an lf::Error naming `source`.
 std::optional<motion::Normalizer> embedded_normalizer(const io::Json& meta, const std::string& source);
+/// The statistics as embedded_normalizer reads them: {"mean": [262], "std": [262]}.
+io::Json normalizer_json(const motion::Normalizer& norm);
 
 struct OptimConfig : lf::Config {
   double lr = 1e-4;            ///< AdamW peak learning rate (InterGen: 1e-4)

@@ -96,6 +96,13 @@ TEST(Cleanup, FixedBoneLengthsKeepDirectionsAndSmoothingKeepsRamps) {
   auto flat = torch::full({10, 2}, 3.0, torch::kFloat64);
   EXPECT_LT((lf::motion::gaussian_filter(flat, 2.0, 0) - 3.0).abs().max().item<double>(), 1e-12);
   EXPECT_TRUE(torch::equal(lf::motion::gaussian_filter(ramp, 0, 0), ramp));
+  // frame_rate: x[t+1] - x[t], the last frame keeping the rate before it; one frame has none.
+  auto sq = (torch::arange(5, torch::kFloat64).pow(2)).view({1, 5, 1});            // 0 1 4 9 16
+  auto r = lf::motion::frame_rate(sq, 1);
+  EXPECT_TRUE(torch::equal(r.flatten(), torch::tensor({1.0, 3.0, 5.0, 7.0, 7.0}, torch::kFloat64)));
+  EXPECT_EQ(r.sizes(), sq.sizes());
+  EXPECT_TRUE(torch::equal(lf::motion::frame_rate(sq.squeeze(-1), -1), r.squeeze(-1)));
+  EXPECT_TRUE(torch::equal(lf::motion::frame_rate(sq.narrow(1, 2, 1), 1), torch::zeros({1, 1, 1}, torch::kFloat64)));
 }
 
 TEST(Cleanup, FloorFitIgnoresLiftedFeetAndLevellingFlattensIt) {

@@ -59,6 +59,27 @@ TEST_F(Checkpoint, CppArchiveRoundTripKeepsOrderValuesAndMeta) {
                lf::Error);
 }
 
+// The metadata as JSON: lf's is parsed; another tool's (not JSON) is null, so a caller reads
+// "nothing embedded"; JSON that does not parse is a damaged archive, one error naming the file.
+TEST_F(Checkpoint, MetadataReadsAsJsonNullOrOneErrorWhenDamaged) {
+  lf::test::TempDir dir;
+  const TensorMap one = {{"x", torch::ones(1)}};
+  lf::io::save_tensor_archive(dir.file("lf.pt"), one, R"({"k": 1})");
+  lf::io::save_tensor_archive(dir.file("other.pt"), one, "converted by another tool");
+  lf::io::save_tensor_archive(dir.file("none.pt"), one, "");
+  lf::io::save_tensor_archive(dir.file("bad.pt"), one, R"({"k": )");
+  EXPECT_EQ(lf::io::load_tensor_archive_json(dir.file("lf.pt")).at("k").as_int(), 1);
+  EXPECT_TRUE(lf::io::load_tensor_archive_json(dir.file("other.pt")).is_null());
+  EXPECT_TRUE(lf::io::load_tensor_archive_json(dir.file("none.pt")).is_null());
+  try {
+    lf::io::load_tensor_archive_json(dir.file("bad.pt"));
+    FAIL() << "no throw";
+  } catch (const lf::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.pt: the archive's metadata is not valid JSON"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(Checkpoint, BadArchivesAreClearErrors) {
   lf::test::TempDir dir;
   try {
