@@ -8,17 +8,25 @@
 #   INIT=.gpu_ckpt/final.ema.pt TIME_S=520 STEPS=2500 bash scripts/gpu_train_variants.sh \
 #     "more:" "fc10:loss.fc=300"        (NAME:--set pairs separated by spaces)
 # The shared settings (SETS, default below) come first; a variant's own --set pairs override them.
+#   INIT=        (empty) trains each variant from scratch (the config's learning rate and warm-up;
+#                give SETS without the fine-tune's optim.* keys)
+#   RESUME=1     continues each variant from its own out/variants/NAME/final.pt of an earlier call on
+#                the same warm machine, to the same STEPS (the cosine schedule runs on across calls)
 source "$(dirname "$0")/gpu_common.sh"
-INIT="${INIT:?INIT: the archive to start from}"
+INIT="${INIT-}"; RESUME="${RESUME:-0}"
 TIME_S="${TIME_S:-520}"; STEPS="${STEPS:-2500}"
 SETS="${SETS:-batch_size=128 amp=true tf32=true data_workers=6 optim.lr=0.0002 optim.warmup_steps=100 val_every=500 checkpoint_every=100000 log_every=50}"
 LF="$B/apps/lf/lf"
 [ -x "$LF" ] && [ -d data/lf-mocap ] || { echo "gpu_train_variants.sh: build lf and data/lf-mocap first"; exit 1; }
-[ -f "$INIT" ] || { echo "gpu_train_variants.sh: INIT $INIT is missing"; exit 1; }
+[ -z "$INIT" ] || [ -f "$INIT" ] || { echo "gpu_train_variants.sh: INIT $INIT is missing"; exit 1; }
 pids=(); names=()
 for v in "$@"; do
   name="${v%%:*}"; own="${v#*:}"
-  sets=(--set "init_checkpoint=$INIT" --set "steps=$STEPS" --set "time_limit_s=$TIME_S")
+  sets=(--set "steps=$STEPS" --set "time_limit_s=$TIME_S")
+  if [ "$RESUME" = 1 ]; then
+    [ -f "out/variants/$name/final.pt" ] || { echo "gpu_train_variants.sh: RESUME=1 but out/variants/$name/final.pt is missing"; exit 1; }
+    sets+=(--set "resume=out/variants/$name/final.pt")
+  elif [ -n "$INIT" ]; then sets+=(--set "init_checkpoint=$INIT"); fi
   for s in $SETS $own; do sets+=(--set "$s"); done
   mkdir -p "out/variants/$name"
   "$LF" train --config configs/train/builtin.yaml --out "out/variants/$name" --quiet "${sets[@]}" \
