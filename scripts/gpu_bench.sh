@@ -11,13 +11,13 @@ CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
 echo "== card: $CARD; $(nproc) cores"
 if [ ! -x "$B/apps/bench/lf_bench" ] || [ "${LF_REBUILD:-1}" = 1 ]; then
   lf_gpu_configure -DLF_BUILD_TESTS="${LF_BUILD_TESTS:-OFF}" || exit 1
-  TARGETS=(lf_bench); [ "${LF_BUILD_TESTS:-OFF}" = ON ] && TARGETS+=(lf_inference_tests lf_pace_tests lf_dist_tests)
+  TARGETS=(lf_bench); [ "${LF_BUILD_TESTS:-OFF}" = ON ] && TARGETS+=(lf_inference_tests lf_pace_tests lf_adapter_tests lf_dist_tests)
   lf_gpu_build build_bench.log "${TARGETS[@]}" || exit 1
 fi
 if [ -x "$B/tests/experiment/lf_inference_tests" ] && [ "${LF_BENCH_TESTS:-1}" = 1 ]; then
   echo "== the CUDA tests of the inference modes and the graphed adapter"
   "$B/tests/experiment/lf_inference_tests" 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|capture" | head -30
-  "$B/tests/guidance/lf_pace_tests" --gtest_filter='AdapterTest.*' 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|capture" | head -30
+  "$B/tests/guidance/lf_adapter_tests" 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|capture" | head -30
   echo "== c10d: $(grep -E '^-- lf: c10d' "$OUT/configure.log"); the process-group tests (NCCL: a world of one on cuda:0)"
   "$B/tests/dist/lf_dist_tests" 2>&1 | grep -E "^\[  |Failure|Expected|Which|error|Skipped" | head -30
 fi

@@ -184,26 +184,21 @@ void Adapter::after_model(lf::diffusion::StepState& s) {
   st.iteration = s.iteration;
   st.k = s.k;
   st.t = s.t;
-  if (s.x0.is_cuda()) {
-    // No host read inside the step loop: the optimiser runs whether or not the pair collides (it
-    // leaves x0 as it is where nothing does), and the statistics are read in stats().
-    auto [edited, summary] = adapt_on_device(s.x0, edit_velocity);
-    if (cfg_.carry_edit) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
-    s.x0 = edited;
+  auto [ja, jb] = pair_joints(s.x0);
+  auto pen = motion::penetration(ja, jb, *caps_d_);
+  // skip_clear: one host read per run (on CUDA it waits for the queue); a clear pair is left as it is
+  // and its record says so. Otherwise nothing is read inside the step loop: the optimiser runs
+  // whether or not the pair collides (leaving a clear pair bit for bit), the statistics are read in
+  // stats().
+  if (cfg_.skip_clear && !pen.colliding.any().item<bool>()) {
     stats_.push_back(st);
-    pending_.push_back({stats_.size() - 1, summary});
     return;
   }
-  AdapterResult r;
-  auto edited = adapt(s.x0, &r, edit_velocity);
-  if (cfg_.carry_edit && r.collision_frames_before > 0) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
+  auto [edited, summary] = finish(s.x0, ja, jb, pen, edit_velocity);
+  if (cfg_.carry_edit) s.x_t = s.x_t + (edited - s.x0) * std::sqrt(s.alpha_bar);
   s.x0 = edited;
-  st.optimised = r.collision_frames_before > 0;
-  st.loss_before = r.loss_before;
-  st.loss_after = r.loss_after;
-  st.collision_frames_before = r.collision_frames_before;
-  st.collision_frames_after = r.collision_frames_after;
   stats_.push_back(st);
+  pending_.push_back({stats_.size() - 1, summary});
 }
 
 const std::vector<StepStats>& Adapter::stats() const {

@@ -46,16 +46,17 @@ class Adapter : public lf::diffusion::StepHook {
   /// the follower's velocity channels follow the offset (else only its positions move).
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
-  /// adapt() with no host read, the form the step loop uses on CUDA: the optimiser runs even where
-  /// nothing collides (it then leaves x0 as it is, bit for bit), and the pass's statistics stay on
-  /// x0's device. Returns {x0 edited (B, T, 524), summary (4) float64: colliding frames before,
+  /// adapt() with no host read, the form the step loop uses with skip_clear false: the optimiser runs
+  /// even where nothing collides (it then leaves x0 as it is, bit for bit), and the pass's statistics
+  /// stay on x0's device. With skip_clear (the default) the step loop reads once whether anything
+  /// collides and skips a clear pass, as adapt() does. Returns {x0 edited (B, T, 524), summary (4) float64: colliding frames before,
   /// after, loss before, after}.
   std::pair<torch::Tensor, torch::Tensor> adapt_on_device(const torch::Tensor& x0, bool edit_velocity = true) const;
 
   /// Captures / replays / failure of the CUDA graph its optimisation ran in (null before a CUDA pass).
   const GraphStatus* graph_status() const { return graph_status_.get(); }
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
-  /// Per-run statistics; those of the runs on CUDA are read from the device here, once.
+  /// Per-run statistics; those of the optimised runs are read from the device here, once.
   const std::vector<StepStats>& stats() const;
   void clear_stats() {
     stats_.clear();

@@ -162,6 +162,10 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("carry_edit", carry_edit, {"as pace.carry_edit: the follower's x0 edit also moves x_t by sqrt(abar) times it"});
   v.field("cuda_graph", cuda_graph,
           {"CUDA: replay the optimiser loop from one captured graph (same numbers, one launch per pass instead of one per operation)"});
+  v.field("skip_clear", skip_clear,
+          {"read once per run whether the pair collides (on CUDA one device synchronisation) and skip the optimiser when "
+           "nothing does; false: no host read inside the step loop, the optimiser runs regardless (a clear pair is left "
+           "as it is, the same numbers)"});
   v.group("capsules", capsules, "body capsules of the collision test");
 }
 

@@ -70,6 +70,7 @@ struct AdapterConfig : lf::Config {
   std::string edit_velocity = "every";     ///< the follower's velocity channels follow its offset at "every" run or only the "final" step
   bool carry_edit = true;                  ///< as pace.carry_edit, for the follower's edit
   bool cuda_graph = true;                  ///< CUDA: the optimiser loop replays one captured graph
+  bool skip_clear = true;                  ///< read whether anything collides (one host read per run) and skip a clear pass
   motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;

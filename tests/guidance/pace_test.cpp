@@ -1,8 +1,8 @@
 // Tests of the Pace Controller, the Kinematic Synchronization Adapter and the GuidanceChain
 // (lf/guidance/pace_controller.h, adapter.h, chain.h): feature-space edits, windows, configs, and
 // end-to-end DDIM-50 sampling with the golden tiny InterGen (trajectory error with / without the
-// controller on three shapes; bit-identity with every term disabled); the adapter on an
-// overlapping real-mocap pair.
+// controller on three shapes; bit-identity with every term disabled). The adapter's tests are in
+// adapter_test.cpp.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -247,140 +247,6 @@ TEST_F(PaceGolden, FullChainRunsAndKeepsTheTrajectory) {
   int64_t adapter_records = 0;
   for (const auto& s : chain.stats()) adapter_records += s.term == "adapter";
   EXPECT_EQ(adapter_records, 3);
-}
-
-// ---------------------------------------------------------------- adapter on an overlapping pair
-
-TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
-  auto norm = golden_normalizer();
-  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
-  auto off = torch::zeros({kFrames, 3});
-  off.select(-1, 0).fill_(0.1);
-  auto follow = lead + offset_delta(off, true);                                       // leader shifted 0.1 m in x
-  auto x0 = norm.normalize(lf::motion::join_pair(lead, follow)).unsqueeze(0);          // (1, T, 524)
-  diffusion::DiffusionConfig dc;
-  auto sched = diffusion::sampling_schedule(dc);
-  AdapterConfig cfg;
-  Adapter a(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps);
-  AdapterResult r;
-  auto out = a.adapt(x0, &r);
-  std::printf("[adapter] collision frames before %lld after %lld, S %.4f -> %.4f\n",
-              static_cast<long long>(r.collision_frames_before), static_cast<long long>(r.collision_frames_after),
-              r.loss_before, r.loss_after);
-  EXPECT_EQ(r.collision_frames_before, kFrames);
-  EXPECT_LE(r.collision_frames_after * 2, r.collision_frames_before);
-  EXPECT_LE(r.loss_after, r.loss_before);
-  // Leader channels bit for bit.
-  EXPECT_TRUE(torch::equal(out.narrow(-1, 0, kFeatDim), x0.narrow(-1, 0, kFeatDim)));
-  // Follower moved rigidly and horizontally: same displacement for every joint, y unchanged.
-  auto jb0 = lf::motion::positions(norm.denormalize(x0[0].narrow(-1, kFeatDim, kFeatDim)));
-  auto jb1 = lf::motion::positions(norm.denormalize(out[0].narrow(-1, kFeatDim, kFeatDim)));
-  auto d = jb1 - jb0;                                                                  // (T, 22, 3)
-  EXPECT_TRUE(lf::test::AllClose(d, d.narrow(1, 0, 1).expand_as(d), 1e-4));
-  EXPECT_LT(d.select(-1, 1).abs().max().item<double>(), 1e-4);
-  // Recount with the capsule test directly.
-  auto ja = lf::motion::positions(lead);
-  EXPECT_EQ(penetration(ja, jb1, cfg.capsules).colliding.sum().item<int64_t>(), r.collision_frames_after);
-  // Through the hook: only at its active steps.
-  diffusion::StepState s;
-  s.k = 20;  // not an active step
-  s.x0 = x0.clone();
-  s.x_t = torch::zeros_like(x0);
-  s.alpha_bar = 0.25;
-  a.after_model(s);
-  EXPECT_TRUE(torch::equal(s.x0, x0));
-  s.k = 28;
-  a.after_model(s);
-  EXPECT_TRUE(torch::equal(s.x0, out));
-  // carry_edit: x_t moved by sqrt(abar) times the edit, so DDIM keeps the network's noise estimate.
-  EXPECT_TRUE(lf::test::AllClose(s.x_t, (out - x0) * 0.5, 1e-6));
-  ASSERT_EQ(a.stats().size(), 1u);
-  EXPECT_EQ(a.stats()[0].collision_frames_before, kFrames);
-  // A batch is optimised at once but each sample as if alone; a sample without collision (the
-  // follower 3 m away) is left bit for bit.
-  auto far = offset_delta(torch::full({kFrames, 3}, 3.0) * torch::tensor({1.0F, 0.0F, 0.0F}), true);
-  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + far)).unsqueeze(0);  // (1, T, 524)
-  AdapterResult rb;
-  auto out_b = a.adapt(torch::cat({x0, x_far}, 0), &rb);                              // (2, T, 524)
-  EXPECT_TRUE(lf::test::AllClose(out_b.narrow(0, 0, 1), out, 1e-6));
-  EXPECT_TRUE(torch::equal(out_b[1], x_far[0]));
-  EXPECT_EQ(rb.collision_frames_before, r.collision_frames_before);
-  EXPECT_EQ(rb.collision_frames_after, r.collision_frames_after);
-  EXPECT_NEAR(rb.loss_after, r.loss_after, 1e-4 * std::max(1.0, r.loss_after));
-  // Do no harm: whatever the optimiser does (here absurd 3 m Adam steps that throw the follower
-  // around), a sample's colliding frames never grow; if they would, its x0 is kept bit for bit.
-  for (double lr : {0.5, 3.0}) {
-    AdapterConfig wild = cfg;
-    wild.lr = lr;
-    Adapter aw(wild, 0, norm, sched.timestep_map, dc.diffusion_steps);
-    AdapterResult rw;
-    auto ow = aw.adapt(x0, &rw);
-    EXPECT_LE(rw.collision_frames_after, rw.collision_frames_before) << "lr " << lr;
-    if (rw.collision_frames_after == rw.collision_frames_before) {
-      EXPECT_TRUE(torch::equal(ow, x0)) << "lr " << lr;
-    }
-  }
-}
-
-TEST(AdapterTest, TheInLoopFormReadsNothingBackAndGivesAdaptsResult) {
-  // adapt_on_device (what the step loop runs on CUDA) skips adapt()'s host-side early exit: on a
-  // pair that collides it gives adapt()'s x0 and numbers, on a pair that does not it runs the
-  // optimiser anyway and must leave x0 bit for bit (no NaN from an empty set of frames).
-  auto norm = golden_normalizer();
-  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
-  auto off = torch::zeros({kFrames, 3});
-  off.select(-1, 0).fill_(0.1);
-  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
-  off.select(-1, 0).fill_(3.0);
-  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
-  diffusion::DiffusionConfig dc;
-  auto sched = diffusion::sampling_schedule(dc);
-  Adapter a(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
-  AdapterResult r;
-  auto sync = a.adapt(x_hit, &r);
-  auto [in_loop, summary] = a.adapt_on_device(x_hit);
-  EXPECT_TRUE(torch::equal(in_loop, sync));
-  ASSERT_EQ(summary.numel(), 4);
-  EXPECT_EQ(summary[0].item<double>(), static_cast<double>(r.collision_frames_before));
-  EXPECT_EQ(summary[1].item<double>(), static_cast<double>(r.collision_frames_after));
-  EXPECT_DOUBLE_EQ(summary[2].item<double>(), r.loss_before);
-  EXPECT_DOUBLE_EQ(summary[3].item<double>(), r.loss_after);
-  auto [clear, none] = a.adapt_on_device(x_far);
-  EXPECT_TRUE(torch::equal(clear, x_far));
-  EXPECT_EQ(none[0].item<double>(), 0.0);
-  EXPECT_EQ(none[1].item<double>(), 0.0);
-}
-
-TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
-  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
-  auto norm = golden_normalizer();
-  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
-  auto off = torch::zeros({kFrames, 3});
-  off.select(-1, 0).fill_(0.1);
-  auto x0 = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
-  diffusion::DiffusionConfig dc;
-  auto sched = diffusion::sampling_schedule(dc);
-  const torch::Device cuda(torch::kCUDA, 0);
-  AdapterConfig eager_cfg;
-  eager_cfg.cuda_graph = false;
-  AdapterResult re, rc, rg;
-  auto cpu = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rc);
-  auto eager = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0.to(cuda), &re).cpu();
-  Adapter graphed(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
-  for (int pass = 0; pass < 3; ++pass) {  // capture, then replays
-    auto g = graphed.adapt(x0.to(cuda), &rg).cpu();
-    EXPECT_LT((g - eager).abs().max().item<double>(), 1e-5) << "pass " << pass;
-    EXPECT_EQ(rg.collision_frames_after, re.collision_frames_after);
-    EXPECT_NEAR(rg.loss_after, re.loss_after, 1e-4 * std::max(1.0, re.loss_after));
-  }
-  ASSERT_NE(graphed.graph_status(), nullptr);
-  if (lf::cuda_graphs_built()) {
-    EXPECT_TRUE(graphed.graph_status()->failure.empty()) << graphed.graph_status()->failure;
-    EXPECT_GE(graphed.graph_status()->replays, 3);
-  }
-  // CUDA = CPU up to float32 summation order.
-  EXPECT_LT((eager - cpu).abs().max().item<double>(), 1e-3);
-  EXPECT_EQ(re.collision_frames_after, rc.collision_frames_after);
 }
 
 }  // namespace

@@ -1,0 +1,224 @@
+// Tests of the Kinematic Synchronization Adapter (lf/guidance/adapter.h) on an overlapping
+// real-mocap pair: the separation, the leader left bit for bit, the hook's active steps and carried
+// edit, a batch optimised at once, do no harm; the in-loop form without host reads and the step
+// loop's skip of a clear pass (skip_clear) giving the same numbers; the CUDA graph against eager.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "lf/core/cuda_graph.h"
+#include "lf/diffusion/config.h"
+#include "lf/diffusion/sampler.h"
+#include "lf/guidance/adapter.h"
+#include "lf/guidance/pace_controller.h"
+#include "lf/io/npy.h"
+#include "lf/motion/capsule.h"
+#include "lf/motion/features.h"
+#include "tests/guidance/golden_sampling.h"
+#include "tests/support/testing.h"
+
+namespace lf::guidance {
+namespace {
+
+using lf::motion::kFeatDim;
+constexpr int64_t kFrames = test::kGoldenFrames;
+using test::golden_normalizer;
+
+// ---------------------------------------------------------------- adapter on an overlapping pair
+
+TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto follow = lead + offset_delta(off, true);                                       // leader shifted 0.1 m in x
+  auto x0 = norm.normalize(lf::motion::join_pair(lead, follow)).unsqueeze(0);          // (1, T, 524)
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  AdapterConfig cfg;
+  Adapter a(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  AdapterResult r;
+  auto out = a.adapt(x0, &r);
+  std::printf("[adapter] collision frames before %lld after %lld, S %.4f -> %.4f\n",
+              static_cast<long long>(r.collision_frames_before), static_cast<long long>(r.collision_frames_after),
+              r.loss_before, r.loss_after);
+  EXPECT_EQ(r.collision_frames_before, kFrames);
+  EXPECT_LE(r.collision_frames_after * 2, r.collision_frames_before);
+  EXPECT_LE(r.loss_after, r.loss_before);
+  // Leader channels bit for bit.
+  EXPECT_TRUE(torch::equal(out.narrow(-1, 0, kFeatDim), x0.narrow(-1, 0, kFeatDim)));
+  // Follower moved rigidly and horizontally: same displacement for every joint, y unchanged.
+  auto jb0 = lf::motion::positions(norm.denormalize(x0[0].narrow(-1, kFeatDim, kFeatDim)));
+  auto jb1 = lf::motion::positions(norm.denormalize(out[0].narrow(-1, kFeatDim, kFeatDim)));
+  auto d = jb1 - jb0;                                                                  // (T, 22, 3)
+  EXPECT_TRUE(lf::test::AllClose(d, d.narrow(1, 0, 1).expand_as(d), 1e-4));
+  EXPECT_LT(d.select(-1, 1).abs().max().item<double>(), 1e-4);
+  // Recount with the capsule test directly.
+  auto ja = lf::motion::positions(lead);
+  EXPECT_EQ(penetration(ja, jb1, cfg.capsules).colliding.sum().item<int64_t>(), r.collision_frames_after);
+  // Through the hook: only at its active steps.
+  diffusion::StepState s;
+  s.k = 20;  // not an active step
+  s.x0 = x0.clone();
+  s.x_t = torch::zeros_like(x0);
+  s.alpha_bar = 0.25;
+  a.after_model(s);
+  EXPECT_TRUE(torch::equal(s.x0, x0));
+  s.k = 28;
+  a.after_model(s);
+  EXPECT_TRUE(torch::equal(s.x0, out));
+  // carry_edit: x_t moved by sqrt(abar) times the edit, so DDIM keeps the network's noise estimate.
+  EXPECT_TRUE(lf::test::AllClose(s.x_t, (out - x0) * 0.5, 1e-6));
+  ASSERT_EQ(a.stats().size(), 1u);
+  EXPECT_EQ(a.stats()[0].collision_frames_before, kFrames);
+  // A batch is optimised at once but each sample as if alone; a sample without collision (the
+  // follower 3 m away) is left bit for bit.
+  auto far = offset_delta(torch::full({kFrames, 3}, 3.0) * torch::tensor({1.0F, 0.0F, 0.0F}), true);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + far)).unsqueeze(0);  // (1, T, 524)
+  AdapterResult rb;
+  auto out_b = a.adapt(torch::cat({x0, x_far}, 0), &rb);                              // (2, T, 524)
+  EXPECT_TRUE(lf::test::AllClose(out_b.narrow(0, 0, 1), out, 1e-6));
+  EXPECT_TRUE(torch::equal(out_b[1], x_far[0]));
+  EXPECT_EQ(rb.collision_frames_before, r.collision_frames_before);
+  EXPECT_EQ(rb.collision_frames_after, r.collision_frames_after);
+  EXPECT_NEAR(rb.loss_after, r.loss_after, 1e-4 * std::max(1.0, r.loss_after));
+  // Do no harm: whatever the optimiser does (here absurd 3 m Adam steps that throw the follower
+  // around), a sample's colliding frames never grow; if they would, its x0 is kept bit for bit.
+  for (double lr : {0.5, 3.0}) {
+    AdapterConfig wild = cfg;
+    wild.lr = lr;
+    Adapter aw(wild, 0, norm, sched.timestep_map, dc.diffusion_steps);
+    AdapterResult rw;
+    auto ow = aw.adapt(x0, &rw);
+    EXPECT_LE(rw.collision_frames_after, rw.collision_frames_before) << "lr " << lr;
+    if (rw.collision_frames_after == rw.collision_frames_before) {
+      EXPECT_TRUE(torch::equal(ow, x0)) << "lr " << lr;
+    }
+  }
+}
+
+TEST(AdapterTest, TheInLoopFormReadsNothingBackAndGivesAdaptsResult) {
+  // adapt_on_device (what the step loop runs on CUDA) skips adapt()'s host-side early exit: on a
+  // pair that collides it gives adapt()'s x0 and numbers, on a pair that does not it runs the
+  // optimiser anyway and must leave x0 bit for bit (no NaN from an empty set of frames).
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
+  off.select(-1, 0).fill_(3.0);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  Adapter a(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  AdapterResult r;
+  auto sync = a.adapt(x_hit, &r);
+  auto [in_loop, summary] = a.adapt_on_device(x_hit);
+  EXPECT_TRUE(torch::equal(in_loop, sync));
+  ASSERT_EQ(summary.numel(), 4);
+  EXPECT_EQ(summary[0].item<double>(), static_cast<double>(r.collision_frames_before));
+  EXPECT_EQ(summary[1].item<double>(), static_cast<double>(r.collision_frames_after));
+  EXPECT_DOUBLE_EQ(summary[2].item<double>(), r.loss_before);
+  EXPECT_DOUBLE_EQ(summary[3].item<double>(), r.loss_after);
+  auto [clear, none] = a.adapt_on_device(x_far);
+  EXPECT_TRUE(torch::equal(clear, x_far));
+  EXPECT_EQ(none[0].item<double>(), 0.0);
+  EXPECT_EQ(none[1].item<double>(), 0.0);
+}
+
+TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
+  // skip_clear (the default) reads once per run whether the pair collides and skips a clear pass;
+  // without it nothing is read in the step loop and the optimiser runs anyway. Through the hook at
+  // an active step both must give the same x0, x_t and records, on a colliding and on a clear pair.
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
+  off.select(-1, 0).fill_(3.0);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  AdapterConfig no_read;
+  no_read.skip_clear = false;
+  Adapter reads(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  Adapter runs(no_read, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  const int64_t k = reads.active_steps().front();
+  for (const auto& x0 : {x_hit, x_far}) {
+    diffusion::StepState a, b;
+    a.k = b.k = k;
+    a.alpha_bar = b.alpha_bar = 0.25;
+    a.x0 = x0.clone();
+    b.x0 = x0.clone();
+    a.x_t = torch::ones_like(x0);
+    b.x_t = torch::ones_like(x0);
+    reads.after_model(a);
+    runs.after_model(b);
+    EXPECT_TRUE(torch::equal(a.x0, b.x0));
+    EXPECT_TRUE(torch::equal(a.x_t, b.x_t));
+  }
+  ASSERT_EQ(reads.stats().size(), 2u);
+  ASSERT_EQ(runs.stats().size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(reads.stats()[i].optimised, runs.stats()[i].optimised) << i;
+    EXPECT_EQ(reads.stats()[i].collision_frames_before, runs.stats()[i].collision_frames_before) << i;
+    EXPECT_EQ(reads.stats()[i].collision_frames_after, runs.stats()[i].collision_frames_after) << i;
+    EXPECT_EQ(reads.stats()[i].loss_after, runs.stats()[i].loss_after) << i;
+  }
+  EXPECT_TRUE(reads.stats()[0].optimised);
+  EXPECT_EQ(reads.stats()[0].collision_frames_before, kFrames);
+  EXPECT_LT(reads.stats()[0].collision_frames_after, kFrames);
+  EXPECT_FALSE(reads.stats()[1].optimised);
+  EXPECT_EQ(reads.stats()[1].collision_frames_before, 0);
+}
+
+TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
+  if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device";
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto off = torch::zeros({kFrames, 3});
+  off.select(-1, 0).fill_(0.1);
+  auto x0 = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  const torch::Device cuda(torch::kCUDA, 0);
+  AdapterConfig eager_cfg;
+  eager_cfg.cuda_graph = false;
+  AdapterResult re, rc, rg;
+  auto cpu = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rc);
+  auto eager = Adapter(eager_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0.to(cuda), &re).cpu();
+  Adapter graphed(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  for (int pass = 0; pass < 3; ++pass) {  // capture, then replays
+    auto g = graphed.adapt(x0.to(cuda), &rg).cpu();
+    EXPECT_LT((g - eager).abs().max().item<double>(), 1e-5) << "pass " << pass;
+    EXPECT_EQ(rg.collision_frames_after, re.collision_frames_after);
+    EXPECT_NEAR(rg.loss_after, re.loss_after, 1e-4 * std::max(1.0, re.loss_after));
+  }
+  ASSERT_NE(graphed.graph_status(), nullptr);
+  if (lf::cuda_graphs_built()) {
+    EXPECT_TRUE(graphed.graph_status()->failure.empty()) << graphed.graph_status()->failure;
+    EXPECT_GE(graphed.graph_status()->replays, 3);
+  }
+  // The step loop's skip_clear on CUDA: a clear pair (the follower 3 m away) replays nothing and is
+  // left as it is.
+  auto far = torch::zeros({kFrames, 3});
+  far.select(-1, 0).fill_(3.0);
+  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(far, true))).unsqueeze(0);
+  diffusion::StepState s;
+  s.k = graphed.active_steps().front();
+  s.alpha_bar = 0.25;
+  s.x0 = x_far.to(cuda);
+  s.x_t = torch::zeros_like(s.x0);
+  const auto replays = graphed.graph_status()->replays;
+  graphed.after_model(s);
+  EXPECT_EQ(graphed.graph_status()->replays, replays);
+  EXPECT_TRUE(torch::equal(s.x0.cpu(), x_far));
+  // CUDA = CPU up to float32 summation order.
+  EXPECT_LT((eager - cpu).abs().max().item<double>(), 1e-3);
+  EXPECT_EQ(re.collision_frames_after, rc.collision_frames_after);
+}
+
+}  // namespace
+}  // namespace lf::guidance
