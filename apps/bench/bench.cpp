@@ -4,7 +4,7 @@
 //            [--sample-steps 0] [--samples 3] [--variants unguided,pace,adapter,both] [--breakdown 0|1]
 //            [--precision exact|fast] [--tf32 0|1] [--attention auto|fused|matmul] [--cuda-graph 0|1]
 //            [--cfg-weight 3.5] [--mean F] [--std F] [--trajectory F] [--label TEXT] [--markdown F]
-//            [--deviation 0|1]
+//            [--deviation 0|1] [--skip-clear 0|1]
 // Times one denoiser call as the sampler makes it (the doubled classifier-free-guidance batch
 // 2 x B, casts and CUDA graph included) and the text encoder at batch B (medians of --iters after
 // --warmup). With --sample-steps N > 0, each variant — unguided, Pace Controller only, adapter only,
@@ -14,7 +14,9 @@
 // unguided. --deviation 1 reports this mode's denoiser output against exact fp32 (relative L2 and
 // max abs). --breakdown 1 adds one run of "both" with a synchronising timer around each term.
 // Weights are random, N(0, 0.02) everywhere (speed does not depend on them), unless --checkpoint
-// names an archive of the --model's sizes. Prints one JSON object; --markdown F also writes a table (docs/benchmarks.md).
+// names an archive of the --model's sizes. --skip-clear 0 runs the adapter's optimiser at every
+// active step, colliding or not (adapter.skip_clear false). Prints one JSON object; --markdown F
+// also writes a table (docs/benchmarks.md).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -53,6 +55,7 @@ struct Flags {
   std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
   std::string checkpoint, trajectory, label, markdown;
   double cfg_weight = 3.5;
+  bool skip_clear = true;  ///< adapter.skip_clear
   lf::model::InferenceConfig inference;
 };
 
@@ -89,8 +92,9 @@ Flags parse(int argc, char** argv) {
     else if (k == "tf32") f.inference.tf32 = to_bool(k, v);
     else if (k == "cuda-graph") f.inference.cuda_graph = to_bool(k, v);
     else if (k == "cfg-weight") f.cfg_weight = std::stod(v);
+    else if (k == "skip-clear") f.skip_clear = to_bool(k, v);
     else {
-      std::string known = "tf32 cuda-graph cfg-weight";
+      std::string known = "tf32 cuda-graph cfg-weight skip-clear";
       for (const auto& [name, p] : strings) known += " " + name;
       for (const auto& [name, p] : ints) known += " " + name;
       throw lf::Error("lf_bench: unknown flag --" + k + " (known: " + known + ")");
@@ -220,6 +224,7 @@ int main(int argc, char** argv) {
       j.set("deviation_vs_fp32_max_abs", (mine - ref).abs().max().item<double>());
     }
     j.set("cfg_batch", f.cfg_weight == 1.0 ? B : 2 * B);
+    j.set("adapter_skip_clear", f.skip_clear);
     j.set("denoiser_call_s", median(den));
     j.set("text_encoder_s", median(txt));
 
@@ -238,8 +243,9 @@ int main(int argc, char** argv) {
                                              : lf::guidance::read_trajectory(f.trajectory, f.frames);
       std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), path);
       auto sched = lf::diffusion::sampling_schedule(dc);
-      auto config_of = [](const std::string& v) {
+      auto config_of = [&f](const std::string& v) {
         lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
+        gc.adapter.skip_clear = f.skip_clear;
         LF_CHECK(v == "unguided" || v == "pace" || v == "adapter" || v == "both",
                  "lf_bench: --variants: unknown '{}' (expected unguided, pace, adapter, both)", v);
         gc.pace.enabled = v == "pace" || v == "both";
