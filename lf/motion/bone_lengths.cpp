@@ -70,7 +70,8 @@ const TreeIndex& tree_index(const torch::Device& device) {
 
 torch::Tensor tree_bone_lengths(const torch::Tensor& joints) {
   check_joints22(joints, "tree_bone_lengths");
-  const auto& ix = tree_index(joints.device());
+  const torch::Device device = joints.device();  // named: g++ 13 warns of a reference bound to a temporary argument
+  const auto& ix = tree_index(device);
   auto c = joints.index_select(-2, ix.child);                                    // (..., 21, 3)
   auto p = joints.index_select(-2, ix.parent);
   return (c - p).pow(2).sum(-1).sqrt();                                          // (..., 21)
@@ -80,7 +81,8 @@ torch::Tensor fix_bone_lengths(const torch::Tensor& joints, const torch::Tensor&
   check_joints22(joints, "fix_bone_lengths");
   LF_CHECK(lengths.defined() && lengths.dim() >= 1 && lengths.size(-1) == kNumBones,
            "fix_bone_lengths: got lengths of shape {}, expected (..., 21)", shape_of(lengths));
-  const auto& ix = tree_index(joints.device());
+  const torch::Device device = joints.device();  // named: g++ 13 warns of a reference bound to a temporary argument
+  const auto& ix = tree_index(device);
   auto len = lengths.to(joints.dtype());
   // Every bone's new vector at once; bone b = joint b + 1's (child = 1..21 in order).
   auto d = joints.index_select(-2, ix.child) - joints.index_select(-2, ix.parent);  // (..., 21, 3)
