@@ -4,9 +4,13 @@
 # projection = lf's earlier defaults (x0 stamped onto the path at every step, edit not carried);
 # window only = the paper read literally (root replacement and x0 optimisation only in the window);
 # then the defaults with one part changed at a time.
+# Pinned to the defaults these rows were measured with (turn cap 0.35 rad, skeleton weight 0.5; the
+# default skeleton weight since 2026-12-23 is 0.8, configs/ablate/walk_guidance_turn_bones_leader1.yaml).
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  - guidance.pace.turn_max_step=0.35
+  - guidance.pace.bone_weight=0.5
   - text=two people walk together, one leading the other.
   - length=150
 grid:

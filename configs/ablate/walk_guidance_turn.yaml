@@ -2,9 +2,13 @@
 # walking paths at 0.6 m/s (this model's own walk for the prompt; configs/trajectories/walk/slow/) and
 # at full size (1.3-1.7 m/s), the defaults (turn_weight 1) against no turn term and other settings, seeds 0-2:
 #   lf ablate --config configs/ablate/walk_guidance_turn.yaml --out out/eval_builtin/walk_guidance_turn
+# Pinned to the defaults these rows were measured with (turn cap 0.35 rad, skeleton weight 0.5; the
+# default skeleton weight since 2026-12-23 is 0.8, configs/ablate/walk_guidance_turn_bones_leader1.yaml).
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  - guidance.pace.turn_max_step=0.35
+  - guidance.pace.bone_weight=0.5
   - text=two people walk together, one leading the other.
   - length=150
   - guidance.pace.leader=1
@@ -12,7 +16,7 @@ grid:
   - "trajectory = [configs/trajectories/walk/slow/s_curve_0.6.csv] | [configs/trajectories/walk/slow/figure_eight_0.6.csv] | [configs/trajectories/walk/slow/spiral_0.6.csv] | [configs/trajectories/walk/slow/zigzag_0.6.csv] | [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
   - "no turn term: guidance.pace.turn_weight=0"
-  - "turn 1.0 (defaults):"
+  - "turn 1.0, 0.35 rad a step (the defaults then):"
   - "turn 0.5: guidance.pace.turn_weight=0.5"
   - "turn 1.0, 0.7 rad a step: guidance.pace.turn_max_step=0.7"
   - "turn 1.0, headings smoothed 15: guidance.pace.turn_sigma=15"

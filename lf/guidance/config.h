@@ -36,7 +36,7 @@ struct PaceControllerConfig : lf::Config {
   double late_scale = 1;                   ///< scale of the x0 offset at the steps after the window (1 = as inside; 0 = none)
   std::string edit_velocity = "every";     ///< rigid offsets edit the velocity channels at "every" step or only the "final" one
   bool carry_edit = true;                  ///< x_t += sqrt(abar) x the x0 edit: the update keeps the network's noise estimate
-  double bone_weight = 0.5;                ///< skeleton term: fraction of the way to the leader's median bone lengths per step
+  double bone_weight = 0.8;                ///< skeleton term: fraction of the way to the leader's median bone lengths per step
   double floor_weight = 0.25;              ///< floor term: fraction of the way to the lowest foot on y = 0 per step
   int64_t body_min_step = 0;               ///< skeleton and floor terms run at optimised steps k >= this (the last stay the network's)
   double turn_weight = 1;                  ///< turn term: fraction of the way to facing along the path per step (0 = off)

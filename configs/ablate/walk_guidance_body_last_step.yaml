@@ -1,0 +1,18 @@
+# How much of the skeleton term's effect is its last-step edit (docs/guidance.md "A stronger skeleton
+# term"): the defaults against the same with the last step left to the network (body_min_step 1:
+# the skeleton and floor terms skip k = 0), leader 1, the four full-size walking paths, seeds 0-9:
+#   lf ablate --config configs/ablate/walk_guidance_body_last_step.yaml --out out/eval_builtin/walk_guidance_body_last_step
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "last step the network's: guidance.pace.body_min_step=1"
+  - "skeleton 0.5, last step the network's: guidance.pace.body_min_step=1; guidance.pace.bone_weight=0.5"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, penetration_ratio, sample_s]
+plot_axis: trajectory

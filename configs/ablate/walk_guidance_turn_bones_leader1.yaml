@@ -1,0 +1,19 @@
+# Candidate defaults from configs/ablate/walk_guidance_turn_bones.yaml (a skeleton term of weight 0.8
+# with the turn cap at 0.35, 0.5 or 0.7 rad; docs/guidance.md "A stronger skeleton term") over 10 seeds, leader 1, the four full-size walking paths:
+#   lf ablate --config configs/ablate/walk_guidance_turn_bones_leader1.yaml --out out/eval_builtin/walk_guidance_turn_bones_leader1
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "cap 0.35, bones 0.8 (the defaults since 2026-12-23): guidance.pace.turn_max_step=0.35; guidance.pace.bone_weight=0.8"
+  - "cap 0.7, bones 0.8: guidance.pace.turn_max_step=0.7; guidance.pace.bone_weight=0.8"
+  - "cap 0.5, bones 0.8: guidance.pace.turn_max_step=0.5; guidance.pace.bone_weight=0.8"
+  - "cap 0.7, bones 0.7: guidance.pace.turn_max_step=0.7; guidance.pace.bone_weight=0.7"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+metrics: [avg_err_m, traj_err_20cm, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, follower_foot_skating_ratio, penetration_ratio, sample_s]
+plot_axis: trajectory
