@@ -3,14 +3,16 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 60 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6); results
+# About 100 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6, the
+# turn term and the skeleton weight 4 + 9 + 12 + 12 + 5); results
 # under OUT.
 #   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
 # CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
 # a candidate from lf train; OUT defaults to out/eval_builtin; TABLES picks some of heldout
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
 # walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
-# walk_guidance_turn.
+# walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
+# walk_guidance_body_last_step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -20,7 +22,8 @@ shift $(( $# > 2 ? 2 : $# ))
 TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
   walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
-  walk_guidance_turn)
+  walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
+  walk_guidance_body_last_step)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
 # LF_MODEL_SETS: the candidate's sizes where they differ from configs/generate/builtin.yaml, e.g.
