@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "lf/core/cuda_graph.h"
 #include "lf/diffusion/config.h"
@@ -27,6 +28,19 @@ constexpr int64_t kFrames = test::kGoldenFrames;
 using test::golden_normalizer;
 
 // ---------------------------------------------------------------- adapter on an overlapping pair
+
+/// A real-mocap leader (the golden clip) with a follower 0.1 m beside it (colliding in every frame)
+/// and one 3 m away (clear): normalised pairs (1, T, 524).
+std::pair<torch::Tensor, torch::Tensor> hit_and_far_pairs(const lf::motion::Normalizer& norm) {
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto pair_at = [&](double dx) {
+    auto off = torch::zeros({kFrames, 3});
+    off.select(-1, 0).fill_(dx);
+    return norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  };
+  return {pair_at(0.1), pair_at(3.0)};
+}
+
 
 TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   auto norm = golden_normalizer();
@@ -100,16 +114,11 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
 }
 
 TEST(AdapterTest, TheInLoopFormReadsNothingBackAndGivesAdaptsResult) {
-  // adapt_on_device (what the step loop runs on CUDA) skips adapt()'s host-side early exit: on a
+  // adapt_on_device (the step loop's form with skip_clear false) skips adapt()'s host-side early exit: on a
   // pair that collides it gives adapt()'s x0 and numbers, on a pair that does not it runs the
   // optimiser anyway and must leave x0 bit for bit (no NaN from an empty set of frames).
   auto norm = golden_normalizer();
-  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
-  auto off = torch::zeros({kFrames, 3});
-  off.select(-1, 0).fill_(0.1);
-  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
-  off.select(-1, 0).fill_(3.0);
-  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  const auto [x_hit, x_far] = hit_and_far_pairs(norm);                               // (1, T, 524) each
   diffusion::DiffusionConfig dc;
   auto sched = diffusion::sampling_schedule(dc);
   Adapter a(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
@@ -133,12 +142,7 @@ TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
   // without it nothing is read in the step loop and the optimiser runs anyway. Through the hook at
   // an active step both must give the same x0, x_t and records, on a colliding and on a clear pair.
   auto norm = golden_normalizer();
-  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
-  auto off = torch::zeros({kFrames, 3});
-  off.select(-1, 0).fill_(0.1);
-  auto x_hit = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);  // (1, T, 524)
-  off.select(-1, 0).fill_(3.0);
-  auto x_far = norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true))).unsqueeze(0);
+  const auto [x_hit, x_far] = hit_and_far_pairs(norm);                               // (1, T, 524) each
   diffusion::DiffusionConfig dc;
   auto sched = diffusion::sampling_schedule(dc);
   AdapterConfig no_read;
