@@ -18,7 +18,7 @@
 source "$(dirname "$0")/gpu_common.sh"
 INIT="${INIT-}"; RESUME="${RESUME:-0}"
 TIME_S="${TIME_S:-520}"; STEPS="${STEPS:-2500}"
-SETS="${SETS:-batch_size=128 amp=true tf32=true data_workers=6 optim.lr=0.0002 optim.warmup_steps=100 val_every=500 checkpoint_every=100000 log_every=50}"
+SETS="${SETS:-batch_size=128 amp=true tf32=true data_workers=6 optim.lr=0.0002 optim.warmup_steps=100 val_every=500 checkpoint_every=500 log_every=50}"
 LF="$B/apps/lf/lf"
 [ -x "$LF" ] && [ -d data/lf-mocap ] || { echo "gpu_train_variants.sh: build lf and data/lf-mocap first"; exit 1; }
 [ -z "$INIT" ] || [ -f "$INIT" ] || { echo "gpu_train_variants.sh: INIT $INIT is missing"; exit 1; }
@@ -27,8 +27,13 @@ for v in "$@"; do
   name="${v%%:*}"; own="${v#*:}"
   sets=(--set "steps=$STEPS" --set "time_limit_s=$TIME_S")
   if [ "$RESUME" = 1 ]; then
-    [ -f "out/variants/$name/final.pt" ] || { echo "gpu_train_variants.sh: RESUME=1 but out/variants/$name/final.pt is missing"; exit 1; }
-    sets+=(--set "resume=out/variants/$name/final.pt")
+    # final.pt, else the newest ckpt_<step>.pt (a call that ended mid-run leaves those: give SETS a
+    # checkpoint_every that writes some within a call).
+    from="out/variants/$name/final.pt"
+    [ -f "$from" ] || from="$(ls -1 out/variants/$name/ckpt_*.pt 2>/dev/null | grep -v -e '\.ema\.pt$' -e '\.optim\.pt$' | sort -V | tail -1)"
+    [ -n "$from" ] && [ -f "$from" ] || { echo "gpu_train_variants.sh: RESUME=1 but out/variants/$name has no final.pt or ckpt_<step>.pt"; exit 1; }
+    echo "== $name: resuming $from"
+    sets+=(--set "resume=$from")
   elif [ -n "$INIT" ]; then sets+=(--set "init_checkpoint=$INIT"); fi
   for s in $SETS $own; do sets+=(--set "$s"); done
   mkdir -p "out/variants/$name"
