@@ -13,8 +13,9 @@
 #                TIME_S counts from each run's first step: on a fresh machine (2026-12-23, two from-scratch
 #                runs after the build and the training set) neither had written final.pt 230 s after they
 #                started with TIME_S=137, so the call ended with nothing to resume; leave 150 s or more.
-#   RESUME=1     continues each variant from its own out/variants/NAME/final.pt of an earlier call on
-#                the same warm machine, to the same STEPS (the cosine schedule runs on across calls)
+#   RESUME=1     continues each variant from its own out/variants/NAME/final.pt (else its newest
+#                ckpt_<step>.pt) of an earlier call on the same warm machine, to the same STEPS (the
+#                cosine schedule runs on across calls)
 source "$(dirname "$0")/gpu_common.sh"
 INIT="${INIT-}"; RESUME="${RESUME:-0}"
 TIME_S="${TIME_S:-520}"; STEPS="${STEPS:-2500}"

@@ -142,11 +142,6 @@ torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, boo
   return out;
 }
 
-std::pair<torch::Tensor, torch::Tensor> Adapter::adapt_on_device(const torch::Tensor& x0, bool edit_velocity) const {
-  auto [ja, jb] = pair_joints(x0);
-  return finish(x0, ja, jb, motion::penetration(ja, jb, *caps_d_), edit_velocity);
-}
-
 std::pair<torch::Tensor, torch::Tensor> Adapter::finish(const torch::Tensor& x0, const torch::Tensor& ja,
                                                         const torch::Tensor& jb, const motion::Penetration& pen,
                                                         bool edit_velocity) const {

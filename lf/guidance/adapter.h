@@ -46,13 +46,6 @@ class Adapter : public lf::diffusion::StepHook {
   /// the follower's velocity channels follow the offset (else only its positions move).
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
-  /// adapt() with no host read, the form the step loop uses with skip_clear false: the optimiser runs
-  /// even where nothing collides (it then leaves x0 as it is, bit for bit), and the pass's statistics
-  /// stay on x0's device. With skip_clear (the default) the step loop reads once whether anything
-  /// collides and skips a clear pass, as adapt() does. Returns {x0 edited (B, T, 524), summary (4) float64: colliding frames before,
-  /// after, loss before, after}.
-  std::pair<torch::Tensor, torch::Tensor> adapt_on_device(const torch::Tensor& x0, bool edit_velocity = true) const;
-
   /// Captures / replays / failure of the CUDA graph its optimisation ran in (null before a CUDA pass).
   const GraphStatus* graph_status() const { return graph_status_.get(); }
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
@@ -72,7 +65,9 @@ class Adapter : public lf::diffusion::StepHook {
   /// leader's and the follower's joints (B, T, 22, 3) in metres.
   std::pair<torch::Tensor, torch::Tensor> pair_joints(const torch::Tensor& x0) const;
   /// The pass after the collision test: optimisation, edit, do-no-harm check; ja, jb (B, T, 22, 3),
-  /// pen of (ja, jb). Returns adapt_on_device's pair.
+  /// pen of (ja, jb). Reads nothing back: returns {x0 edited (B, T, 524), summary (4) float64 on the
+  /// device: colliding frames before, after, loss before, after}. A sample without a collision is
+  /// left bit for bit (the optimiser then moves nothing).
   std::pair<torch::Tensor, torch::Tensor> finish(const torch::Tensor& x0, const torch::Tensor& ja, const torch::Tensor& jb,
                                                  const motion::Penetration& pen, bool edit_velocity) const;
 
@@ -82,7 +77,7 @@ class Adapter : public lf::diffusion::StepHook {
   std::vector<int64_t> steps_;
   struct PendingSummary {
     size_t index;           ///< into stats_
-    torch::Tensor summary;  ///< (4) adapt_on_device's, on the device
+    torch::Tensor summary;  ///< (4) finish()'s, on the device
   };
   mutable std::vector<StepStats> stats_;
   mutable std::vector<PendingSummary> pending_;

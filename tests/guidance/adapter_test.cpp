@@ -1,13 +1,14 @@
 // Tests of the Kinematic Synchronization Adapter (lf/guidance/adapter.h) on an overlapping
 // real-mocap pair: the separation, the leader left bit for bit, the hook's active steps and carried
-// edit, a batch optimised at once, do no harm; the in-loop form without host reads and the step
-// loop's skip of a clear pass (skip_clear) giving the same numbers; the CUDA graph against eager.
+// edit, a batch optimised at once, do no harm; the step loop with and without its skip of a clear
+// pass (skip_clear) giving adapt()'s numbers; the CUDA graph against eager.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "lf/core/cuda_graph.h"
 #include "lf/diffusion/config.h"
@@ -113,34 +114,11 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   }
 }
 
-TEST(AdapterTest, TheInLoopFormReadsNothingBackAndGivesAdaptsResult) {
-  // adapt_on_device (the step loop's form with skip_clear false) skips adapt()'s host-side early exit: on a
-  // pair that collides it gives adapt()'s x0 and numbers, on a pair that does not it runs the
-  // optimiser anyway and must leave x0 bit for bit (no NaN from an empty set of frames).
-  auto norm = golden_normalizer();
-  const auto [x_hit, x_far] = hit_and_far_pairs(norm);                               // (1, T, 524) each
-  diffusion::DiffusionConfig dc;
-  auto sched = diffusion::sampling_schedule(dc);
-  Adapter a(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
-  AdapterResult r;
-  auto sync = a.adapt(x_hit, &r);
-  auto [in_loop, summary] = a.adapt_on_device(x_hit);
-  EXPECT_TRUE(torch::equal(in_loop, sync));
-  ASSERT_EQ(summary.numel(), 4);
-  EXPECT_EQ(summary[0].item<double>(), static_cast<double>(r.collision_frames_before));
-  EXPECT_EQ(summary[1].item<double>(), static_cast<double>(r.collision_frames_after));
-  EXPECT_DOUBLE_EQ(summary[2].item<double>(), r.loss_before);
-  EXPECT_DOUBLE_EQ(summary[3].item<double>(), r.loss_after);
-  auto [clear, none] = a.adapt_on_device(x_far);
-  EXPECT_TRUE(torch::equal(clear, x_far));
-  EXPECT_EQ(none[0].item<double>(), 0.0);
-  EXPECT_EQ(none[1].item<double>(), 0.0);
-}
-
 TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
   // skip_clear (the default) reads once per run whether the pair collides and skips a clear pass;
-  // without it nothing is read in the step loop and the optimiser runs anyway. Through the hook at
-  // an active step both must give the same x0, x_t and records, on a colliding and on a clear pair.
+  // without it nothing is read in the step loop and the optimiser runs anyway (on a clear pair it
+  // must leave x0 bit for bit: no NaN from an empty set of frames). Through the hook at an active
+  // step both must give adapt()'s x0 and numbers and the same x_t, on a colliding and a clear pair.
   auto norm = golden_normalizer();
   const auto [x_hit, x_far] = hit_and_far_pairs(norm);                               // (1, T, 524) each
   diffusion::DiffusionConfig dc;
@@ -150,6 +128,7 @@ TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
   Adapter reads(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps);
   Adapter runs(no_read, 0, norm, sched.timestep_map, dc.diffusion_steps);
   const int64_t k = reads.active_steps().front();
+  std::vector<AdapterResult> direct;
   for (const auto& x0 : {x_hit, x_far}) {
     diffusion::StepState a, b;
     a.k = b.k = k;
@@ -160,6 +139,9 @@ TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
     b.x_t = torch::ones_like(x0);
     reads.after_model(a);
     runs.after_model(b);
+    AdapterResult r;
+    EXPECT_TRUE(torch::equal(a.x0, reads.adapt(x0, &r)));
+    direct.push_back(r);
     EXPECT_TRUE(torch::equal(a.x0, b.x0));
     EXPECT_TRUE(torch::equal(a.x_t, b.x_t));
   }
@@ -170,6 +152,9 @@ TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {
     EXPECT_EQ(reads.stats()[i].collision_frames_before, runs.stats()[i].collision_frames_before) << i;
     EXPECT_EQ(reads.stats()[i].collision_frames_after, runs.stats()[i].collision_frames_after) << i;
     EXPECT_EQ(reads.stats()[i].loss_after, runs.stats()[i].loss_after) << i;
+    EXPECT_EQ(reads.stats()[i].collision_frames_before, direct[i].collision_frames_before) << i;
+    EXPECT_EQ(reads.stats()[i].collision_frames_after, direct[i].collision_frames_after) << i;
+    EXPECT_DOUBLE_EQ(reads.stats()[i].loss_after, direct[i].loss_after) << i;
   }
   EXPECT_TRUE(reads.stats()[0].optimised);
   EXPECT_EQ(reads.stats()[0].collision_frames_before, kFrames);
