@@ -15,15 +15,44 @@ AdaLNImpl::AdaLNImpl(int64_t latent, int64_t embed_dim) : latent_dim(latent) {
   zero_parameters(*emb_layers);  // zero_module() as upstream: the block starts as identity
 }
 
+torch::Tensor adaln_normalise(const torch::Tensor& h) {
+  return torch::layer_norm(h, {h.size(-1)}, {}, {}, kAdaLNEps);  // (..., D)
+}
+
 torch::Tensor AdaLNImpl::forward(const torch::Tensor& h, const torch::Tensor& emb) {
-  const int64_t B = emb.size(0), N = h.size(0), T = h.size(1), D = latent_dim;
-  LF_CHECK_SHAPE(h, {-1, -1, D}, "AdaLN input");
+  LF_CHECK_SHAPE(h, {-1, -1, latent_dim}, "AdaLN input");
+  return modulate(adaln_normalise(h), emb, h.scalar_type());
+}
+
+torch::Tensor AdaLNImpl::modulate(const torch::Tensor& normed, const torch::Tensor& emb, c10::ScalarType dtype,
+                                  bool swap_persons) {
+  const int64_t B = emb.size(0), N = normed.size(0), T = normed.size(1), D = latent_dim;
+  LF_CHECK_SHAPE(normed, {-1, -1, D}, "AdaLN input");
   LF_INTERNAL_ASSERT(N % B == 0, "AdaLN: {} state rows are not a multiple of {} embedding rows", N, B);
-  auto ss = emb_layers->forward(emb).chunk(2, -1);                   // scale, shift: (B, D) each
+  const int64_t k = N / B;
+  LF_INTERNAL_ASSERT(!swap_persons || k == 2, "AdaLN: swapping persons needs 2 person blocks, got {}", k);
+  auto ss = emb_layers->forward(emb).chunk(2, -1);  // scale, shift: (B, D) each
   auto scale = (1 + ss[0]).view({1, B, 1, D});
   auto shift = ss[1].view({1, B, 1, D});
-  auto normed = torch::layer_norm(h, {D}, {}, {}, kAdaLNEps).view({N / B, B, T, D});  // (k, B, T, D)
-  return torch::addcmul(shift, normed, scale).view({N, T, D});
+  auto n4 = normed.view({k, B, T, D});              // (k, B, T, D)
+  // out= has no autograd, and libtorch's CPU kernels cannot store fp32 math into a bf16 output
+  // (an internal assert in 1.13): plain ops + a cast there.
+  const bool store_cast = dtype == normed.scalar_type() || normed.is_cuda();
+  if (torch::GradMode::is_enabled() || !store_cast) {
+    auto src = swap_persons ? torch::cat({n4.narrow(0, 1, 1), n4.narrow(0, 0, 1)}, 0) : n4;
+    return torch::addcmul(shift, src, scale).to(dtype).view({N, T, D});
+  }
+  // The multiply-add computes in fp32 and rounds once on store: the values of addcmul + .to(dtype).
+  auto out = torch::empty({k, B, T, D}, normed.options().dtype(dtype));
+  if (!swap_persons) {
+    torch::addcmul_out(out, shift, n4, scale);
+  } else {
+    for (int64_t p = 0; p < k; ++p) {
+      auto dst = out.select(0, p);  // (B, T, D)
+      torch::addcmul_out(dst, shift.select(0, 0), n4.select(0, k - 1 - p), scale.select(0, 0));
+    }
+  }
+  return out.view({N, T, D});
 }
 
 namespace {
@@ -56,6 +85,14 @@ torch::Tensor VanillaCrossAttentionImpl::forward(const torch::Tensor& x, const t
   return attention(norm(x, emb), xf_norm(xf, emb), key_padding_mask);  // (N, T, D)
 }
 
+torch::Tensor VanillaCrossAttentionImpl::forward_pair(const torch::Tensor& h, const torch::Tensor& normed_input,
+                                                      const torch::Tensor& emb, const torch::Tensor& key_padding_mask) {
+  const auto dtype = attention->in_proj_weight.scalar_type();
+  auto q = norm->modulate(adaln_normalise(h), emb, dtype);                     // (2B, T, D): [a; b]
+  auto kv = xf_norm->modulate(normed_input, emb, dtype, /*swap_persons=*/true);  // (2B, T, D): [b; a]
+  return attention->forward_projected(q, kv, key_padding_mask);               // (2B, T, D), dtype
+}
+
 FFNImpl::FFNImpl(const BlockOptions& o) {
   norm = register_module("norm", AdaLN(o.latent_dim(), embed_dim_of(o)));
   linear1 = register_module("linear1", torch::nn::Linear(o.latent_dim(), o.ff_size()));
@@ -71,6 +108,12 @@ torch::Tensor FFNImpl::forward(const torch::Tensor& x, const torch::Tensor& emb)
   return linear2(hidden.to(linear2->weight.scalar_type())).to(x.scalar_type());
 }
 
+torch::Tensor FFNImpl::forward_projected(const torch::Tensor& x, const torch::Tensor& emb) {
+  auto hidden = torch::gelu(linear1(norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type())));
+  if (is_training()) hidden = dropout(hidden);                          // (N, T, ff)
+  return linear2(hidden.to(linear2->weight.scalar_type()));            // (N, T, D), linear2's dtype
+}
+
 TransformerBlockImpl::TransformerBlockImpl(const BlockOptions& o) {
   sa_block = register_module("sa_block", VanillaSelfAttention(o));
   ca_block = register_module("ca_block", VanillaCrossAttention(o));
@@ -82,6 +125,21 @@ torch::Tensor TransformerBlockImpl::forward(const torch::Tensor& x, const torch:
   auto h1 = x + sa_block(x, emb, key_padding_mask);                // (N, T, D)
   auto h2 = h1 + ca_block(h1, other, emb, key_padding_mask);
   return h2 + ffn(h2, emb);
+}
+
+torch::Tensor TransformerBlockImpl::forward_pair(const torch::Tensor& x, const torch::Tensor& emb,
+                                                 const torch::Tensor& key_padding_mask) {
+  LF_INTERNAL_ASSERT(x.size(0) == 2 * emb.size(0), "TransformerBlock::forward_pair: {} rows for {} samples",
+                     x.size(0), emb.size(0));
+  // x is normalised once: the self-attention's AdaLN and the cross-attention's xf_norm (the other
+  // person's block input) both start from it. Each branch comes back in its layers' dtype; adding it
+  // to the fp32 residual upcasts it exactly.
+  auto& sa = *sa_block;
+  auto normed = adaln_normalise(x);                                                // (2B, T, D)
+  auto xn = sa.norm->modulate(normed, emb, sa.attention->in_proj_weight.scalar_type());
+  auto h1 = x + sa.attention->forward_projected(xn, xn, key_padding_mask);        // (2B, T, D)
+  auto h2 = h1 + ca_block->forward_pair(h1, normed, emb, key_padding_mask);
+  return h2 + ffn->forward_projected(h2, emb);
 }
 
 }  // namespace lf::model

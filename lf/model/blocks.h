@@ -21,6 +21,9 @@ constexpr double kAdaLNEps = 1e-6;
 /// Sets every parameter of m to 0 (upstream zero_module: AdaLN linears, ffn.linear2, out.linear).
 void zero_parameters(torch::nn::Module& m);
 
+/// AdaLN's normalisation: LayerNorm with no affine, eps 1e-6, over the last dim (fp32 stays fp32).
+torch::Tensor adaln_normalise(const torch::Tensor& h);
+
 /// AdaLN: LayerNorm(no affine, eps 1e-6)(h) * (1 + scale) + shift, [scale | shift] =
 /// emb_layers(emb) = Linear(SiLU(emb)) (registered as Sequential: emb_layers.1 = the Linear).
 class AdaLNImpl : public torch::nn::Module {
@@ -28,6 +31,13 @@ class AdaLNImpl : public torch::nn::Module {
   AdaLNImpl(int64_t latent_dim, int64_t embed_dim);
   /// h (k*B, T, D), emb (B, E) -> (k*B, T, D).
   torch::Tensor forward(const torch::Tensor& h, const torch::Tensor& emb);
+  /// The modulation of an already normalised state: normed = adaln_normalise(h) (k*B, T, D), emb
+  /// (B, E) -> (k*B, T, D) in `dtype`; with swap_persons (k = 2) row block p of the result is the
+  /// modulated block 1 - p, i.e. forward() of the persons swapped. Outside autograd the result is
+  /// written by the multiply-add itself (no copy for the swap; on CUDA no cast pass either: the fp32
+  /// math is rounded to `dtype` on store); the values are those of forward() + .to(dtype), bit for bit.
+  torch::Tensor modulate(const torch::Tensor& normed, const torch::Tensor& emb, c10::ScalarType dtype,
+                         bool swap_persons = false);
   int64_t latent_dim;
   torch::nn::Sequential emb_layers{nullptr};
 };
@@ -61,6 +71,12 @@ class VanillaCrossAttentionImpl : public torch::nn::Module {
   /// x, xf (N, T, D) (xf = the other person), emb (B, E), key_padding_mask (N, T) -> (N, T, D).
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& xf, const torch::Tensor& emb,
                         const torch::Tensor& key_padding_mask);
+  /// The persons-stacked form the denoiser uses: h (2B, T, D) = [a; b] attends to xf = the block
+  /// input with its persons swapped, given as normed_input = adaln_normalise(block input) (the
+  /// self-attention's AdaLN normalises the same tensor); the swap is written by xf_norm's
+  /// modulation, and the result stays in the attention's dtype (bf16 in inference fast mode).
+  torch::Tensor forward_pair(const torch::Tensor& h, const torch::Tensor& normed_input, const torch::Tensor& emb,
+                             const torch::Tensor& key_padding_mask);
   AdaLN norm{nullptr}, xf_norm{nullptr};
   lf::text::MultiheadAttention attention{nullptr};
 };
@@ -71,6 +87,8 @@ class FFNImpl : public torch::nn::Module {
  public:
   explicit FFNImpl(const BlockOptions& o);
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& emb);  // (N, T, D), (B, E) -> (N, T, D)
+  /// forward() in linear2's dtype (no cast back), the AdaLN written in linear1's.
+  torch::Tensor forward_projected(const torch::Tensor& x, const torch::Tensor& emb);
   AdaLN norm{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
   torch::nn::Dropout dropout{nullptr};
@@ -84,6 +102,11 @@ class TransformerBlockImpl : public torch::nn::Module {
   /// x, other (N, T, D), emb (B, E), key_padding_mask (N, T) or undefined -> (N, T, D).
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& other, const torch::Tensor& emb,
                         const torch::Tensor& key_padding_mask);
+  /// forward(x, other = x's persons swapped) for the denoiser's stacked pair x (2B, T, D) = [a; b],
+  /// equal to it bit for bit, with less memory traffic: no copy of the swapped state, one LayerNorm
+  /// of x for the self-attention's AdaLN and the cross-attention's xf_norm, the AdaLNs written straight in the attention / feed-forward
+  /// dtype and the branches added to the residual without a cast pass (docs/benchmarks.md).
+  torch::Tensor forward_pair(const torch::Tensor& x, const torch::Tensor& emb, const torch::Tensor& key_padding_mask);
   VanillaSelfAttention sa_block{nullptr};
   VanillaCrossAttention ca_block{nullptr};
   FFN ffn{nullptr};

@@ -86,10 +86,8 @@ torch::Tensor InterDenoiserImpl::forward(const torch::Tensor& x, const torch::Te
     auto pad = torch::logical_not(mask > kMaskValid);  // (B, T)
     kpm = torch::cat({pad, pad}, 0);
   }
-  for (const auto& module : *blocks) {
-    auto other = torch::cat({h.narrow(0, B, B), h.narrow(0, 0, B)}, 0);  // (2B, T, E): [b; a]
-    h = module->as<TransformerBlockImpl>()->forward(h, other, emb, kpm);
-  }
+  // Each block attends person a to b and b to a: forward(h, other = [b; a]), without the copy.
+  for (const auto& module : *blocks) h = module->as<TransformerBlockImpl>()->forward_pair(h, emb, kpm);  // (2B, T, E)
   auto y = out(h);                                                           // (2B, T, F)
   return torch::cat({y.narrow(0, 0, B), y.narrow(0, B, B)}, -1);             // (B, T, 2F)
 }

@@ -30,6 +30,12 @@ void MultiheadAttentionImpl::reset_parameters() {
 torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const torch::Tensor& kv,
                                               const torch::Tensor& key_padding_mask,
                                               const torch::Tensor& attn_mask) {
+  return forward_projected(query, kv, key_padding_mask, attn_mask).to(query.scalar_type());
+}
+
+torch::Tensor MultiheadAttentionImpl::forward_projected(const torch::Tensor& query, const torch::Tensor& kv,
+                                                        const torch::Tensor& key_padding_mask,
+                                                        const torch::Tensor& attn_mask) {
   const int64_t E = options.embed_dim(), H = options.num_heads(), hd = E / H;
   LF_CHECK_SHAPE(query, {-1, -1, E}, "MultiheadAttention query");
   LF_CHECK_SHAPE(kv, {query.size(0), -1, E}, "MultiheadAttention key/value");
@@ -89,7 +95,7 @@ torch::Tensor MultiheadAttentionImpl::forward(const torch::Tensor& query, const 
     out = torch::matmul(probs, v);
   }
   auto merged = out.transpose(1, 2).reshape({B, Tq, E}).to(out_proj->weight.scalar_type());  // (B, Tq, E)
-  return out_proj(merged).to(query.scalar_type());
+  return out_proj(merged);  // (B, Tq, E), weights' dtype
 }
 
 // ---- CLIP text transformer -----------------------------------------------------------------------

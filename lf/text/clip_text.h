@@ -57,6 +57,10 @@ class MultiheadAttentionImpl : public torch::nn::Module {
   /// fast mode) the projections and the attention run in bf16, the result is cast back.
   torch::Tensor forward(const torch::Tensor& query, const torch::Tensor& kv,
                         const torch::Tensor& key_padding_mask = {}, const torch::Tensor& attn_mask = {});
+  /// forward() without the final cast: (B, Tq, E) in the projection weights' dtype, for a caller that
+  /// adds it to an fp32 residual (type promotion upcasts it exactly, with no separate cast pass).
+  torch::Tensor forward_projected(const torch::Tensor& query, const torch::Tensor& kv,
+                                  const torch::Tensor& key_padding_mask = {}, const torch::Tensor& attn_mask = {});
 
   void reset_parameters();
 

@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <set>
+#include <vector>
 
 #include "lf/core/error.h"
 #include "lf/model/intergen.h"
@@ -142,6 +143,56 @@ TEST_F(Denoiser, GradientWithRespectToMotionMatchesFiniteDifferences) {
   auto f = [&](const torch::Tensor& x) { return (m->denoise(x, t, cond, mask) * w).sum(); };
   auto x = torch::randn({1, 3, 2 * kF}, torch::kDouble) * 0.5;
   EXPECT_LT(lf::test::gradcheck_error(f, x.narrow(-1, 0, 2 * kF), 1e-6), 1e-6);
+}
+
+// The denoiser's pair form (one LayerNorm for both cross-attention AdaLNs, the swap written by the
+// modulation, the AdaLNs written in the layers' dtype, no cast before the residual add) against the
+// general block with other = the persons swapped: the same numbers bit for bit, in fp32, with the
+// attention and feed-forward weights in bf16 (inference fast mode), with a padding mask, and under
+// autograd (the training path, which takes plain ops).
+TEST_F(Denoiser, ThePairFormOfABlockIsTheGeneralFormWithThePersonsSwappedBitForBit) {
+  constexpr int64_t kB = 3, kT = 7, kD = 32;
+  std::vector<torch::Device> devices{torch::kCPU};
+  if (torch::cuda::is_available()) devices.emplace_back(torch::kCUDA);  // there the AdaLN stores bf16 itself
+  for (const auto& dev : devices) {
+    lf::model::TransformerBlock block(lf::model::BlockOptions(kD, 4, 48).dropout(0));
+    randomize(*block);
+    block->eval();
+    block->to(dev);
+    auto x = torch::randn({2 * kB, kT, kD}).to(dev);  // (2B, T, D): [a; b]
+    auto emb = torch::randn({kB, kD}).to(dev);
+    auto kpm = torch::zeros({2 * kB, kT}, torch::kBool);
+    kpm[1].narrow(0, 5, 2).fill_(true);
+    kpm[kB + 1].narrow(0, 5, 2).fill_(true);
+    kpm = kpm.to(dev);
+    auto other = torch::cat({x.narrow(0, kB, kB), x.narrow(0, 0, kB)}, 0);  // [b; a]
+    for (const bool bf16 : {false, true}) {
+      if (bf16) {
+        torch::NoGradGuard ng;
+        for (auto* m : {static_cast<torch::nn::Module*>(block->sa_block->attention.get()),
+                        static_cast<torch::nn::Module*>(block->ca_block->attention.get()),
+                        static_cast<torch::nn::Module*>(block->ffn->linear1.get()),
+                        static_cast<torch::nn::Module*>(block->ffn->linear2.get())})
+          for (auto& p : m->parameters()) p.set_data(p.data().to(torch::kBFloat16));
+      }
+      for (const auto& mask : {torch::Tensor(), kpm}) {
+        const auto where = fmt::format("{}, bf16 {}, mask {}", dev.str(), bf16, mask.defined());
+        torch::Tensor general, pair;
+        {
+          torch::NoGradGuard ng;
+          general = block->forward(x, other, emb, mask);
+          pair = block->forward_pair(x, emb, mask);
+        }
+        EXPECT_EQ(pair.scalar_type(), torch::kFloat32);
+        EXPECT_TRUE(torch::equal(pair, general)) << where << ": max diff " << (pair - general).abs().max().item<double>();
+        auto with_grad = block->forward_pair(x, emb, mask);  // autograd: plain ops, the same numbers
+        EXPECT_TRUE(torch::equal(with_grad.detach(), general)) << where << ", autograd path";
+      }
+    }
+    // The swap is real: the same block without it (other = x) gives other numbers.
+    torch::NoGradGuard ng;
+    EXPECT_FALSE(torch::allclose(block->forward(x, x, emb, {}), block->forward_pair(x, emb, {})));
+  }
 }
 
 }  // namespace
