@@ -6,6 +6,7 @@
 
 #include "lf/core/error.h"
 #include "lf/core/shapes.h"
+#include "lf/motion/bone_lengths.h"
 #include "lf/motion/skeleton.h"
 
 namespace lf::eval {
@@ -74,6 +75,13 @@ double foot_contact_ratio(const torch::Tensor& joints) {
   auto j = joints.detach().to(torch::kCPU, torch::kFloat64);
   auto y = j.index_select(1, torch::tensor({kSkateLeftFoot, kSkateRightFoot}, torch::kLong)).select(2, 1);  // (T, 2)
   return (y < kSkateHeightM).any(-1).to(torch::kFloat64).mean().item<double>();
+}
+
+double pelvis_height(const torch::Tensor& joints) {
+  check_motion(joints, "pelvis_height", 1);
+  auto j = joints.detach().to(torch::kCPU, torch::kFloat64);                     // (T, 22, 3)
+  auto h = j.select(1, lf::motion::kRootJoint).select(-1, 1) - lf::motion::lowest_foot_height(j);  // (T)
+  return h.median().item<double>();
 }
 
 double bone_length_std(const torch::Tensor& joints) {

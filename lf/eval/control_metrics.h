@@ -50,6 +50,12 @@ double foot_skating_ratio(const torch::Tensor& joints, double fps = kDefaultFps)
 /// share of frames the skating ratio can see. joints (T, 22, 3), T >= 1.
 double foot_contact_ratio(const torch::Tensor& joints);
 
+/// Median over frames of the pelvis's height above the lowest of its four foot joints (m): how
+/// upright the body stands. A body moved along a path can keep its bone lengths and its feet on the
+/// floor while it sinks into a crouch; this is the cost the other measures miss. About 0.85 m for
+/// the built-in model's walks, text only. joints (T, 22, 3), T >= 1.
+double pelvis_height(const torch::Tensor& joints);
+
 /// Mean over the 21 bones of lf::motion::bones() of the population std (ddof 0) over frames of the
 /// bone length, metres. joints (T, 22, 3), T >= 1.
 double bone_length_std(const torch::Tensor& joints);

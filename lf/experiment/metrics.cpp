@@ -82,6 +82,7 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
       if (T >= 2) ej.set("leader_foot_skating_ratio", eval::foot_skating_ratio(j[l.person], fps));
       ej.set("leader_foot_contact_ratio", eval::foot_contact_ratio(j[l.person]));
       ej.set("leader_bone_length_std_m", eval::bone_length_std(j[l.person]));
+      ej.set("leader_pelvis_height_m", eval::pelvis_height(j[l.person]));
       for (const auto& kv : ej.as_object()) one.set(kv.first, kv.second);
       per.push_back(ej);
       list.push_back(one);
@@ -96,20 +97,24 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
   m.set("penetration_ratio", pen.penetrating_ratio);
   m.set("max_penetration_m", pen.max_depth_m);
   m.set("mean_penetration_m", pen.mean_depth_m);
-  io::Json skate = io::Json::array(), bones = io::Json::array(), contact = io::Json::array();
+  io::Json skate = io::Json::array(), bones = io::Json::array(), contact = io::Json::array(),
+           pelvis = io::Json::array();
   for (int64_t p = 0; p < kPersons; ++p) {
     skate.push_back(T >= 2 ? io::Json(eval::foot_skating_ratio(j[p], fps)) : io::Json());
     contact.push_back(eval::foot_contact_ratio(j[p]));
     bones.push_back(eval::bone_length_std(j[p]));
+    pelvis.push_back(eval::pelvis_height(j[p]));
   }
   m.set("foot_skating_ratio", skate);
   m.set("bone_length_std_m", bones);
   m.set("foot_contact_ratio", contact);
+  m.set("pelvis_height_m", pelvis);
   if (leaders.size() == 1 && T >= 2) {
     const int64_t follower = 1 - leaders.front().person;
     m.set("follower_foot_skating_ratio", eval::foot_skating_ratio(j[follower], fps));
     m.set("follower_bone_length_std_m", eval::bone_length_std(j[follower]));
     m.set("follower_foot_contact_ratio", eval::foot_contact_ratio(j[follower]));
+    m.set("follower_pelvis_height_m", eval::pelvis_height(j[follower]));
   }
   return m;
 }
@@ -121,18 +126,22 @@ std::string metrics_summary(const io::Json& m) {
   if (m.contains("leaders"))
     for (const auto& l : m.at("leaders").as_array()) {
       leaders.push_back(l.at("person").as_int() - 1);
-      out += fmt::format("{}leader {}: avg_err {:.3f} m, foot skating {:.3f} (feet down {:.0f} %), bone-length std {:.2f} cm",
+      out += fmt::format("{}leader {}: avg_err {:.3f} m, foot skating {:.3f} (feet down {:.0f} %), bone-length std {:.2f} cm, "
+                         "pelvis {:.2f} m above its feet",
                          out.empty() ? "" : " | ", l.at("person").as_int(), num(l, "avg_err_m"),
                          num(l, "leader_foot_skating_ratio"), 100 * num(l, "leader_foot_contact_ratio"),
-                         100 * num(l, "leader_bone_length_std_m"));
+                         100 * num(l, "leader_bone_length_std_m"), num(l, "leader_pelvis_height_m"));
     }
   for (int64_t p = 0; p < kPersons; ++p) {
     if (std::find(leaders.begin(), leaders.end(), p) != leaders.end()) continue;
     const auto& sk = m.at("foot_skating_ratio")[static_cast<size_t>(p)];
-    out += fmt::format("{}person {}: foot skating {:.3f} (feet down {:.0f} %), bone-length std {:.2f} cm",
+    const auto& ph = m.contains("pelvis_height_m") ? m.at("pelvis_height_m")[static_cast<size_t>(p)] : io::Json();
+    out += fmt::format("{}person {}: foot skating {:.3f} (feet down {:.0f} %), bone-length std {:.2f} cm, pelvis {:.2f} m "
+                       "above its feet",
                        out.empty() ? "" : " | ", p + 1, sk.is_number() ? sk.as_number() : -1.0,
                        100 * m.at("foot_contact_ratio")[static_cast<size_t>(p)].as_number(),
-                       100 * m.at("bone_length_std_m")[static_cast<size_t>(p)].as_number());
+                       100 * m.at("bone_length_std_m")[static_cast<size_t>(p)].as_number(),
+                       ph.is_number() ? ph.as_number() : -1.0);
   }
   out += fmt::format(" | penetration {:.0f}/{:.0f} frames", num(m, "penetration_frames"), num(m, "frames"));
   if (m.contains("group"))  // a leader and its followers: any of their pairs

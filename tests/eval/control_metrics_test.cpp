@@ -119,6 +119,23 @@ TEST(FootSkating, SlidingFootByHand) {
   EXPECT_THROW(le::foot_skating_ratio(both.narrow(0, 0, 1)), lf::Error);
 }
 
+TEST(PelvisHeight, IsTheMedianPelvisHeightAboveTheLowestFootJoint) {
+  // Standing: pelvis at 0.9 m, feet at 0.05 / 0.10 m (ankles higher): 0.85 m in every frame.
+  auto j = torch::zeros({5, 22, 3}, torch::kFloat64);
+  j.select(1, 0).select(-1, 1).fill_(0.9);
+  for (int64_t f : {7, 8}) j.select(1, f).select(-1, 1).fill_(0.10);    // ankles
+  for (int64_t f : {10, 11}) j.select(1, f).select(-1, 1).fill_(0.05);  // feet
+  EXPECT_NEAR(le::pelvis_height(j), 0.85, 1e-12);
+  // Lifted rigidly by 0.3 m: the same posture, the same height above the feet.
+  EXPECT_NEAR(le::pelvis_height(j + torch::tensor({0.0, 0.3, 0.0}, torch::kFloat64)), 0.85, 1e-12);
+  // Two of five frames crouched to 0.55 m: the median is still 0.85; three of five: 0.55.
+  j[0][0][1] = 0.6;
+  j[1][0][1] = 0.6;
+  EXPECT_NEAR(le::pelvis_height(j), 0.85, 1e-12);
+  j[2][0][1] = 0.6;
+  EXPECT_NEAR(le::pelvis_height(j), 0.55, 1e-12);
+}
+
 TEST(BoneLengthStd, ConstantAndOneVaryingBone) {
   torch::manual_seed(1);
   auto pose = torch::randn({1, 22, 3}, torch::kFloat64);
