@@ -6,6 +6,9 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
+  - guidance.pace.floor_weight=0.25
+  - guidance.pace.floor_max_step=100000
   - text=two people walk together, one leading the other.
   - length=150
   - guidance.pace.leader=1

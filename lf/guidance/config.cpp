@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kMaxLr = 100;
 constexpr int64_t kMaxIters = 10000;
-constexpr int64_t kMaxStepIndex = 100000;
+constexpr int64_t kMaxStepIndex = kAllSteps;
 
 void check_window(const char* where, const std::vector<double>& w, const std::string& unit) {
   LF_CHECK(w.size() == 2, "{}.window: got {} values, expected two numbers {{hi, lo}}", where, w.size());
@@ -86,6 +86,10 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"skeleton and floor terms: the steps k below this are left to the network (its bones and feet are then "
            "its own, not stamped)",
            lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("floor_max_step", floor_max_step,
+          {"floor term: runs only at the steps k <= this (k counts down to 0, the last step; 0 = the returned x0 only, "
+           "so that no step after it re-poses a body that was moved down)",
+           lf::Range{0, static_cast<double>(kAllSteps)}});
   v.field("turn_weight", turn_weight,
           {"turn term: at every optimised step, turn the leader's body about its root, per frame, this fraction of the "
            "way from the heading of its own walk to the heading of the path, so that the offset that carries it along "

@@ -19,6 +19,9 @@
 
 namespace lf::guidance {
 
+/// A step bound that every step meets (k counts down from the number of sampling steps - 1 to 0).
+constexpr int64_t kAllSteps = 100000;
+
 struct PaceControllerConfig : lf::Config {
   bool enabled = true;
   std::string leader = "1";                ///< "1", "2" or "both"
@@ -37,8 +40,9 @@ struct PaceControllerConfig : lf::Config {
   std::string edit_velocity = "every";     ///< rigid offsets edit the velocity channels at "every" step or only the "final" one
   bool carry_edit = true;                  ///< x_t += sqrt(abar) x the x0 edit: the update keeps the network's noise estimate
   double bone_weight = 0.8;                ///< skeleton term: fraction of the way to the leader's median bone lengths per step
-  double floor_weight = 0.25;              ///< floor term: fraction of the way to the lowest foot on y = 0 per step
+  double floor_weight = 1;                 ///< floor term: fraction of the way to the lowest foot on y = 0 per step
   int64_t body_min_step = 0;               ///< skeleton and floor terms run at optimised steps k >= this (the last stay the network's)
+  int64_t floor_max_step = 0;              ///< floor term only at optimised steps k <= this (0 = the last step only)
   double turn_weight = 1;                  ///< turn term: fraction of the way to facing along the path per step (0 = off)
   double turn_sigma = 8;                   ///< turn term: Gaussian smoothing (frames) of the two headings
   double turn_max_step = 0.35;             ///< turn term: at most this many radians per frame and step

@@ -209,13 +209,14 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   flags.late = after_window(s.k);
   flags.edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
   flags.body = s.k >= cfg_.body_min_step;
+  flags.floor = flags.body && s.k <= cfg_.floor_max_step;
   // Filled on the device: a host-to-device copy would wait for the stream.
   auto sqrt_abar = torch::full({1}, std::sqrt(s.alpha_bar), torch::TensorOptions().dtype(torch::kFloat32).device(dev));
   const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};
   TensorList out;
   if (cfg_.cuda_graph && dev.is_cuda()) {
     // Looked up once per flag combination (the process-wide key is the config's YAML form).
-    const int bits = (flags.late ? 1 : 0) | (flags.edit_velocity ? 2 : 0) | (flags.body ? 4 : 0);
+    const int bits = (flags.late ? 1 : 0) | (flags.edit_velocity ? 2 : 0) | (flags.body ? 4 : 0) | (flags.floor ? 8 : 0);
     auto it = graphed_edits_.find(bits);
     if (it == graphed_edits_.end()) {
       std::shared_ptr<GraphStatus> status;

@@ -160,7 +160,8 @@ TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>
     xl.add_(delta / std_all);
     if (flags.body) {
       if (cfg.bone_weight > 0) xl.add_(skeleton_delta(st.denormalize(xl), cfg.bone_weight) / std_all);
-      if (cfg.floor_weight > 0) xl.add_(floor_delta(st.denormalize(xl), cfg, flags.edit_velocity) / std_all);
+      if (cfg.floor_weight > 0 && flags.floor)
+        xl.add_(floor_delta(st.denormalize(xl), cfg, flags.edit_velocity) / std_all);
     }
   }
   // carry_edit: x_t moves with x0 so that the DDIM update keeps the network's noise estimate.
@@ -176,7 +177,8 @@ TensorListFn graphed_pace_edit(const PaceControllerConfig& cfg, const std::vecto
   PaceControllerConfig fields = cfg;
   std::string key = "pace " + lf::io::to_yaml(fields) + device.str();
   for (int64_t p : leaders) key += " leader" + std::to_string(p);
-  key += std::string(flags.late ? " late" : "") + (flags.edit_velocity ? " vel" : "") + (flags.body ? " body" : "");
+  key += std::string(flags.late ? " late" : "") + (flags.edit_velocity ? " vel" : "") + (flags.body ? " body" : "") +
+         (flags.floor ? " floor" : "");
   return shared_graphed(key, [&] {
     return TensorListFn([cfg, leaders, flags](const TensorList& x) { return pace_edit(cfg, leaders, flags, x); });
   }, status);

@@ -22,6 +22,7 @@ struct PaceEditFlags {
   bool late = false;          ///< a step after the window: the offset is scaled by late_scale
   bool edit_velocity = true;  ///< rigid mode: the velocity channels follow the offset
   bool body = true;           ///< k >= body_min_step: the skeleton and floor terms run
+  bool floor = true;          ///< ... and k <= floor_max_step: the floor term runs
 };
 
 /// One step's x0 edit of the leaders (cfg, leaders as leader_persons()).

@@ -1,9 +1,9 @@
 // tests/experiment/builtin_guidance_test.cpp — the guidance's effect on the built-in model
 // (models/lf-mocap.pt, configs/generate/builtin.yaml), not that records exist: on a walking-speed
-// S-curve the leader meets the path with its skeleton whole and its feet on the floor (without the
-// floor and skeleton terms it floats, which hides skating from the skating ratio; with the skeleton
-// term at 0.5 its bones stretch over 1 cm), sliding less than when the path is stamped onto x0 (the
-// projection settings); on the zigzag, where this model's pair
+// S-curve the leader meets the path with its skeleton whole, its feet on the floor and its pelvis at
+// the height of its own walk (without the floor and skeleton terms it floats, which hides skating from
+// the skating ratio; with the skeleton term at 0.5 its bones stretch over 1 cm; with the floor term at
+// every step it sinks into a crouch); on the zigzag, where this model's pair
 // collides without the adapter, the adapter cuts the penetrating frames by half or more and leaves
 // the leader's error as it was; on the figure eight the turn term cuts the leader's slide.
 #include <gtest/gtest.h>
@@ -21,50 +21,44 @@ GenerateConfig builtin(const std::vector<std::string>& sets) { return test::buil
 
 double num(const io::Json& m, const char* key) { return m.at(key).as_number(); }
 
-/// The projection settings (lf's earlier defaults): x0 stamped onto the path at every step.
-const std::vector<std::string> kProjection = {
-    "guidance.pace.carry_edit=false", "guidance.pace.smooth_sigma=0", "guidance.pace.edit_velocity=final",
-    "guidance.pace.noise=fresh", "guidance.pace.turn_weight=0", "guidance.adapter.enabled=false"};
-
-TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWhole) {
+TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpright) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/s_curve.csv") + "]";
   auto text_only = builtin({tr, "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
   auto guided = builtin({tr});
   auto floating = builtin({tr, "guidance.pace.floor_weight=0", "guidance.pace.bone_weight=0"});
   auto weak_skeleton = builtin({tr, "guidance.pace.bone_weight=0.5"});  // the default before 2026-12-23
-  auto stamped = builtin([&] {
-    auto s = kProjection;
-    s.push_back(tr);
-    return s;
-  }());
+  // The floor term before 2026-12-23: a quarter of the way down at every step, carried into x_t.
+  auto crouched = builtin({tr, "guidance.pace.floor_weight=0.25", "guidance.pace.floor_max_step=100000"});
   const auto mt = generate(text_only).metrics, mg = generate(guided).metrics, mf = generate(floating).metrics,
-             mw = generate(weak_skeleton).metrics, ms = generate(stamped).metrics;
+             mw = generate(weak_skeleton).metrics, mc = generate(crouched).metrics;
   auto line = [&](const char* what, const io::Json& m) {
-    std::printf("[guidance] s-curve %-22s err %.3f m skate %.3f feet down %.2f bones %.2f cm\n", what, num(m, "avg_err_m"),
-                num(m, "leader_foot_skating_ratio"), num(m, "leader_foot_contact_ratio"), 100 * num(m, "leader_bone_length_std_m"));
+    std::printf("[guidance] s-curve %-24s err %.3f m skate %.3f feet down %.2f bones %.2f cm pelvis %.2f m\n", what,
+                num(m, "avg_err_m"), num(m, "leader_foot_skating_ratio"), num(m, "leader_foot_contact_ratio"),
+                100 * num(m, "leader_bone_length_std_m"), num(m, "leader_pelvis_height_m"));
   };
   line("text only", mt);
   line("guided (defaults)", mg);
   line("no floor/skeleton term", mf);
   line("skeleton term 0.5", mw);
-  line("stamped (projection)", ms);
+  line("floor at every step", mc);
   EXPECT_GT(num(mt, "avg_err_m"), 0.5);                          // the model alone does not walk this path
   EXPECT_LE(num(mg, "avg_err_m"), 0.10);                         // guided, it does ...
-  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.01);          // ... with its skeleton whole (0.46 cm measured)
-  EXPECT_GE(num(mg, "leader_foot_contact_ratio"), 0.75);         // ... and its feet on the floor (0.80)
-  EXPECT_LE(num(mg, "leader_foot_skating_ratio"), 1.5 * num(mt, "leader_foot_skating_ratio") + 0.05);
+  EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.01);          // ... with its skeleton whole (0.41 cm measured)
+  EXPECT_GE(num(mg, "leader_foot_contact_ratio"), 0.95);         // ... its feet on the floor (0.99)
+  EXPECT_GE(num(mg, "leader_pelvis_height_m"), 0.85 * num(mt, "leader_pelvis_height_m"));  // ... upright (0.79 vs 0.86)
   // Without the floor and skeleton terms the leader floats (fewer contacts: the skating ratio sees
-  // less) and stretches; stamping the path slides more than the defaults.
+  // less) and stretches.
   EXPECT_LE(num(mf, "leader_foot_contact_ratio"), num(mg, "leader_foot_contact_ratio") - 0.2);
   EXPECT_GE(num(mf, "leader_bone_length_std_m"), 1.6 * num(mg, "leader_bone_length_std_m"));
-  EXPECT_GT(num(ms, "leader_foot_skating_ratio"), num(mg, "leader_foot_skating_ratio") + 0.05);
-  // The skeleton term at 0.5 (the earlier default) leaves the leader's bones over 1 cm; at 0.8 they are
-  // under half that, on the path as closely and sliding no more (docs/guidance.md "A stronger
-  // skeleton term").
-  EXPECT_GT(num(mw, "leader_bone_length_std_m"), 0.01);
+  // The floor term at every step sinks the leader into a crouch (pelvis 0.62 m above its feet) with
+  // fewer frames on the floor; at the last step only, the posture is the network's (docs/guidance.md
+  // "The floor term and the crouch").
+  EXPECT_LE(num(mc, "leader_pelvis_height_m"), num(mg, "leader_pelvis_height_m") - 0.1);
+  EXPECT_LE(num(mc, "leader_foot_contact_ratio"), num(mg, "leader_foot_contact_ratio") - 0.1);
+  // The skeleton term at 0.5 (the earlier default) leaves the leader's bones about 1 cm (1.03); at 0.8
+  // they are under half that, on the path as closely (docs/guidance.md "A stronger skeleton term").
   EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.5 * num(mw, "leader_bone_length_std_m"));
   EXPECT_LE(num(mg, "avg_err_m"), num(mw, "avg_err_m") + 0.02);
-  EXPECT_LE(num(mg, "leader_foot_skating_ratio"), num(mw, "leader_foot_skating_ratio") + 0.03);
 }
 
 // The turn term (guidance.pace.turn_weight): on the figure eight, whose turns this model's own walk

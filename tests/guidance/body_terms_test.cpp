@@ -1,8 +1,8 @@
 // tests/guidance/body_terms_test.cpp — the Pace Controller's skeleton and floor terms
-// (pace.bone_weight, pace.floor_weight, pace.body_min_step; lf/guidance/pace_controller.h) on a real
+// (pace.bone_weight, pace.floor_weight, pace.body_min_step, pace.floor_max_step; lf/guidance/pace_controller.h) on a real
 // mocap leader that was stretched and lifted: the skeleton term restores the sample's own (median)
 // bone lengths without moving the root, the floor term puts the lowest foot joint on y = 0, both act
-// only at steps k >= body_min_step, the follower is left bit for bit, and a partial weight is a
+// only at steps k >= body_min_step (the floor term also k <= floor_max_step), the follower is left bit for bit, and a partial weight is a
 // partial step.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
@@ -111,6 +111,24 @@ TEST(PaceBodyTerms, PartialWeightIsAPartialStepAndLateStepsAreLeftToTheNetwork) 
   EXPECT_GT(lowest_foot_max_abs(late), 0.1);
   const auto early = c.leader_joints(c.run(cfg, 5));
   EXPECT_LT(lf::eval::bone_length_std(early), 1e-3);
+}
+
+TEST(PaceBodyTerms, FloorMaxStepLeavesTheHeightToTheNetworkBeforeTheLastSteps) {
+  Case c;
+  PaceControllerConfig cfg;
+  cfg.bone_weight = 0;
+  cfg.floor_weight = 1;
+  cfg.floor_max_step = 0;  // the returned x0 only
+  const auto before = c.leader_joints(c.x0);
+  const auto mid = c.leader_joints(c.run(cfg, 3));
+  EXPECT_GT(lowest_foot_max_abs(mid), 0.1);  // still lifted: no floor term at k = 3
+  EXPECT_TRUE(lf::test::AllClose(mid.select(-1, 1), before.select(-1, 1), 1e-4));
+  const auto last = c.leader_joints(c.run(cfg, 0));
+  EXPECT_LT(lowest_foot_max_abs(last), 1e-3);  // on the floor at k = 0
+  // Moved down rigidly: the posture (the pelvis above its feet) is what the network gave.
+  EXPECT_NEAR(lf::eval::pelvis_height(last), lf::eval::pelvis_height(before), 1e-4);
+  cfg.floor_max_step = 3;
+  EXPECT_LT(lowest_foot_max_abs(c.leader_joints(c.run(cfg, 3))), 1e-3);
 }
 
 }  // namespace

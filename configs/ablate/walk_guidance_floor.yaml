@@ -1,0 +1,21 @@
+# The floor term and the leader's posture (docs/guidance.md "The floor term and the crouch"): leader 1
+# on the four walking paths x 10 seeds, the defaults against the floor term only at the last steps
+# (floor_max_step) and off, with the leader's pelvis height above its feet beside the skating:
+#   lf ablate --config configs/ablate/walk_guidance_floor.yaml --out out/ablate/walk_floor
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
+  - "floor 0.25 at every step (the defaults until 2026-12-23): guidance.pace.floor_weight=0.25; guidance.pace.floor_max_step=100000"
+  - "floor off: guidance.pace.floor_weight=0"
+  - "floor 1 at the last step (the defaults since): guidance.pace.floor_weight=1; guidance.pace.floor_max_step=0"
+  - "floor 0.25 at the last 3 steps: guidance.pace.floor_weight=0.25; guidance.pace.floor_max_step=2"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, leader_pelvis_height_m, follower_foot_skating_ratio, penetration_ratio]
+plot_axis: trajectory
