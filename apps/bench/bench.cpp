@@ -4,7 +4,7 @@
 //            [--sample-steps 0] [--samples 3] [--variants unguided,pace,adapter,both] [--breakdown 0|1]
 //            [--precision exact|fast] [--tf32 0|1] [--attention auto|fused|matmul] [--cuda-graph 0|1]
 //            [--cfg-weight 3.5] [--mean F] [--std F] [--trajectory F] [--label TEXT] [--markdown F]
-//            [--deviation 0|1] [--skip-clear 0|1] [--blocks 0|1]
+//            [--deviation 0|1] [--skip-clear 0|1]
 // Times one denoiser call as the sampler makes it (the doubled classifier-free-guidance batch
 // 2 x B, casts and CUDA graph included) and the text encoder at batch B (medians of --iters after
 // --warmup). With --sample-steps N > 0, each variant — unguided, Pace Controller only, adapter only,
@@ -15,10 +15,8 @@
 // max abs). --breakdown 1 adds one run of "both" with a synchronising timer around each term.
 // Weights are random, N(0, 0.02) everywhere (speed does not depend on them), unless --checkpoint
 // names an archive of the --model's sizes. --skip-clear 0 runs the adapter's optimiser at every
-// active step, colliding or not (adapter.skip_clear false). --blocks 1 times the denoiser's block
-// stack alone at the CFG batch, eagerly, both ways: the general block form with the swapped copy of
-// the state (the denoiser before 2026-12-23) and the pair form it runs now (the same numbers, less
-// memory traffic; blocks_general_s, blocks_pair_s). Prints one JSON object; --markdown F
+// active step, colliding or not (adapter.skip_clear false). The block stack alone, in its general and
+// its pair form: lf_bench_blocks (apps/bench/blocks.cpp). Prints one JSON object; --markdown F
 // also writes a table (docs/benchmarks.md).
 #include <torch/torch.h>
 
@@ -44,7 +42,6 @@
 #include "lf/io/atomic_file.h"
 #include "lf/io/json.h"
 #include "lf/io/yaml_config.h"
-#include "lf/model/blocks.h"
 
 namespace {
 
@@ -54,7 +51,6 @@ struct Flags {
   std::string model = "configs/model/intergen.yaml";
   int64_t frames = 210, batch = 1, iters = 3, threads = 0, sample_steps = 0, warmup = 1, samples = 3, breakdown = 0;
   int64_t deviation = 0;  ///< 1: also run one call in exact fp32 and report the difference
-  int64_t blocks = 0;     ///< 1: time the block stack in its general and its pair form
   std::string device = "cpu", variants = "unguided,pace,adapter,both";
   std::string mean = "../shared/data/stats/interhuman_262/global_mean.npy";
   std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
@@ -86,7 +82,7 @@ Flags parse(int argc, char** argv) {
   const std::map<std::string, int64_t*> ints{
       {"frames", &f.frames}, {"batch", &f.batch},     {"iters", &f.iters},     {"threads", &f.threads},
       {"warmup", &f.warmup}, {"samples", &f.samples}, {"breakdown", &f.breakdown}, {"sample-steps", &f.sample_steps},
-      {"deviation", &f.deviation}, {"blocks", &f.blocks}};
+      {"deviation", &f.deviation}};
   for (int i = 1; i < argc; ++i) {
     std::string k = argv[i];
     LF_CHECK(k.rfind("--", 0) == 0 && i + 1 < argc, "lf_bench: bad argument '{}' (flags take a value)", k);
@@ -227,35 +223,6 @@ int main(int argc, char** argv) {
       pipe.set_inference(f.inference);
       j.set("deviation_vs_fp32_rel", ((mine - ref).norm() / ref.norm()).item<double>());
       j.set("deviation_vs_fp32_max_abs", (mine - ref).abs().max().item<double>());
-    }
-    if (f.blocks) {
-      // (2 x CFG batch, T, D) states through every block, general vs pair form, medians of --iters.
-      torch::NoGradGuard no_grad;
-      const int64_t Bc = f.cfg_weight == 1.0 ? B : 2 * B, D = mc.latent_dim;
-      auto h = lf::randn({2 * Bc, f.frames, D}, gen, dev);  // (2Bc, T, D): [a; b]
-      auto emb = lf::randn({Bc, D}, gen, dev);               // (Bc, D)
-      auto& blocks = *pipe.net()->decoder->net->blocks;
-      auto stack = [&](bool pair) {
-        auto x = h;
-        for (const auto& m : blocks) {
-          auto* b = m->as<lf::model::TransformerBlockImpl>();
-          x = pair ? b->forward_pair(x, emb, {})
-                   : b->forward(x, torch::cat({x.narrow(0, Bc, Bc), x.narrow(0, 0, Bc)}, 0), emb, {});
-        }
-        return x;
-      };
-      for (const bool pair : {false, true}) {
-        std::vector<double> secs;
-        for (int64_t i = 0; i < f.warmup + f.iters; ++i) {
-          sync(dev);
-          lf::Timer tm;
-          stack(pair);
-          sync(dev);
-          if (i >= f.warmup) secs.push_back(tm.seconds());
-        }
-        j.set(pair ? "blocks_pair_s" : "blocks_general_s", median(secs));
-      }
-      j.set("blocks_max_abs_diff", (stack(true) - stack(false)).abs().max().item<double>());
     }
     j.set("cfg_batch", f.cfg_weight == 1.0 ? B : 2 * B);
     j.set("adapter_skip_clear", f.skip_clear);
