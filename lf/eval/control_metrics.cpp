@@ -84,6 +84,17 @@ double pelvis_height(const torch::Tensor& joints) {
   return h.median().item<double>();
 }
 
+double root_jitter(const torch::Tensor& joints) {
+  check_motion(joints, "root_jitter", 1);
+  const int64_t T = joints.size(0);
+  if (T < kJitterWindow) return 0.0;
+  auto j = joints.detach().to(torch::kCPU, torch::kFloat64);
+  auto root = j.select(1, lf::motion::kRootJoint).index_select(-1, torch::tensor({0, 2}, torch::kLong));  // (T, 2)
+  auto smooth = root.unfold(0, kJitterWindow, 1).mean(-1);                       // (T - w + 1, 2)
+  auto centre = root.narrow(0, kJitterWindow / 2, T - kJitterWindow + 1);         // the windows' middle frames
+  return (centre - smooth).norm(2, -1).mean().item<double>();
+}
+
 double bone_length_std(const torch::Tensor& joints) {
   check_motion(joints, "bone_length_std", 1);
   auto j = joints.detach().to(torch::kCPU, torch::kFloat64);

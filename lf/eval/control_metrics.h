@@ -56,6 +56,13 @@ double foot_contact_ratio(const torch::Tensor& joints);
 /// the built-in model's walks, text only. joints (T, 22, 3), T >= 1.
 double pelvis_height(const torch::Tensor& joints);
 
+/// Mean over frames of the horizontal distance (m) between the pelvis and its own path smoothed by a
+/// centred kJitterWindow-frame moving average (frames with a full window only): how much the root
+/// jumps back and forth from frame to frame. A walk's sway gives about 1 cm; a root that a guidance
+/// term shakes gives several. joints (T, 22, 3); 0 when T < kJitterWindow.
+constexpr int64_t kJitterWindow = 5;
+double root_jitter(const torch::Tensor& joints);
+
 /// Mean over the 21 bones of lf::motion::bones() of the population std (ddof 0) over frames of the
 /// bone length, metres. joints (T, 22, 3), T >= 1.
 double bone_length_std(const torch::Tensor& joints);

@@ -83,6 +83,7 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
       ej.set("leader_foot_contact_ratio", eval::foot_contact_ratio(j[l.person]));
       ej.set("leader_bone_length_std_m", eval::bone_length_std(j[l.person]));
       ej.set("leader_pelvis_height_m", eval::pelvis_height(j[l.person]));
+      ej.set("leader_root_jitter_m", eval::root_jitter(j[l.person]));
       for (const auto& kv : ej.as_object()) one.set(kv.first, kv.second);
       per.push_back(ej);
       list.push_back(one);
@@ -115,6 +116,7 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
     m.set("follower_bone_length_std_m", eval::bone_length_std(j[follower]));
     m.set("follower_foot_contact_ratio", eval::foot_contact_ratio(j[follower]));
     m.set("follower_pelvis_height_m", eval::pelvis_height(j[follower]));
+    m.set("follower_root_jitter_m", eval::root_jitter(j[follower]));
   }
   return m;
 }

@@ -136,6 +136,21 @@ TEST(PelvisHeight, IsTheMedianPelvisHeightAboveTheLowestFootJoint) {
   EXPECT_NEAR(le::pelvis_height(j), 0.55, 1e-12);
 }
 
+TEST(RootJitter, IsZeroOnAStraightWalkAndTheSizeOfAFrameToFrameJump) {
+  constexpr int64_t kT = 20;
+  auto j = torch::zeros({kT, 22, 3}, torch::kFloat64);
+  // A straight walk at a constant speed: every frame is its window's mean.
+  j.select(1, 0).select(-1, 2).copy_(torch::arange(kT, torch::kFloat64) * 0.05);
+  EXPECT_NEAR(le::root_jitter(j), 0.0, 1e-12);
+  // Every other frame 0.1 m to the side: a window centred on a shifted frame holds 3 shifted frames
+  // (mean 0.06, the middle 0.04 off it), one centred on an unshifted frame holds 2 (mean 0.04, the
+  // middle 0.04 off): 0.04 everywhere.
+  auto shaken = j.clone();
+  for (int64_t t = 0; t < kT; t += 2) shaken[t][0][0] = 0.1;
+  EXPECT_NEAR(le::root_jitter(shaken), 0.04, 1e-12);
+  EXPECT_EQ(le::root_jitter(j.narrow(0, 0, 4)), 0.0);  // shorter than a window
+}
+
 TEST(BoneLengthStd, ConstantAndOneVaryingBone) {
   torch::manual_seed(1);
   auto pose = torch::randn({1, 22, 3}, torch::kFloat64);
