@@ -3,8 +3,8 @@
 # and models/README.md: the training set, the held-out comparison (text only vs the held-out clips),
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 112 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6, the
-# turn term and the skeleton weight 4 + 9 + 12 + 12 + 5, the floor term 12); results
+# About 127 min on a 2-core CPU (heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6, the
+# turn term and the skeleton weight 4 + 9 + 12 + 12 + 5, the floor term 12, the turn term's jitter 10, the velocities 5); results
 # under OUT.
 #   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
 # CHECKPOINT (default: the built-in models/lf-mocap.pt) is another archive of the built-in sizes, e.g.
@@ -12,7 +12,7 @@
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
 # walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
 # walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
-# walk_guidance_body_last_step walk_guidance_floor.
+# walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -23,7 +23,7 @@ TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
   walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
   walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
-  walk_guidance_body_last_step walk_guidance_floor)
+  walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
 # LF_MODEL_SETS: the candidate's sizes where they differ from configs/generate/builtin.yaml, e.g.

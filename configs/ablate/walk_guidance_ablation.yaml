@@ -9,6 +9,8 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
+  - guidance.pace.turn_weight=1
   # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
   - guidance.pace.floor_weight=0.25
   - guidance.pace.floor_max_step=100000

@@ -5,6 +5,9 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
+  - guidance.pace.turn_weight=1
+  - guidance.pace.turn_max_step=0.35
   - text=two people walk together, one leading the other.
   - length=150
   - guidance.pace.leader=1

@@ -13,5 +13,5 @@ variants:
   - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
   - "guided (defaults):"
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-metrics: [avg_err_m, traj_err_20cm, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, leader_pelvis_height_m, follower_foot_skating_ratio, follower_pelvis_height_m, penetration_ratio, sample_s]
+metrics: [avg_err_m, traj_err_20cm, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, leader_pelvis_height_m, leader_root_jitter_m, follower_foot_skating_ratio, follower_pelvis_height_m, penetration_ratio, sample_s]
 plot_axis: trajectory

@@ -43,7 +43,7 @@ struct PaceControllerConfig : lf::Config {
   double floor_weight = 1;                 ///< floor term: fraction of the way to the lowest foot on y = 0 per step
   int64_t body_min_step = 0;               ///< skeleton and floor terms run at optimised steps k >= this (the last stay the network's)
   int64_t floor_max_step = 0;              ///< floor term only at optimised steps k <= this (0 = the last step only)
-  double turn_weight = 1;                  ///< turn term: fraction of the way to facing along the path per step (0 = off)
+  double turn_weight = 0;                  ///< turn term: fraction of the way to facing along the path per step (0 = off)
   double turn_sigma = 8;                   ///< turn term: Gaussian smoothing (frames) of the two headings
   double turn_max_step = 0.35;             ///< turn term: at most this many radians per frame and step
   std::vector<double> steer_window{0.5, 0.0};  ///< {hi, lo} (window_unit): steps where x_t is steered through the network

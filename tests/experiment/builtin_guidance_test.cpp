@@ -61,21 +61,24 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpri
   EXPECT_LE(num(mg, "avg_err_m"), num(mw, "avg_err_m") + 0.02);
 }
 
-// The turn term (guidance.pace.turn_weight): on the figure eight, whose turns this model's own walk
-// does not follow, the leader turned to face along the path slides less than the one only carried
-// there, on the path either way (docs/guidance.md "Turning the body to face along the path").
-TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEight) {
+// The turn term (guidance.pace.turn_weight, off by default since 2026-12-23): on the figure eight,
+// whose turns this model's own walk does not follow, the leader turned to face along the path slides
+// a little less than the one only carried there, and its root shakes: the cost that took it out of
+// the defaults (docs/guidance.md "The turn term shakes the root").
+TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEightAndShakesTheRoot) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/figure_eight.csv") + "]";
-  auto cfg_turned = builtin({tr}), cfg_carried = builtin({tr, "guidance.pace.turn_weight=0"});
+  auto cfg_turned = builtin({tr, "guidance.pace.turn_weight=1"}), cfg_carried = builtin({tr});
   const auto turned = generate(cfg_turned).metrics;
   const auto carried = generate(cfg_carried).metrics;
-  std::printf("[guidance] figure eight: skate %.3f turned vs %.3f carried, err %.3f vs %.3f m\n",
+  std::printf("[guidance] figure eight: skate %.3f turned vs %.3f carried, err %.3f vs %.3f m, root jitter %.1f vs %.1f cm\n",
               num(turned, "leader_foot_skating_ratio"), num(carried, "leader_foot_skating_ratio"),
-              num(turned, "avg_err_m"), num(carried, "avg_err_m"));
-  EXPECT_LE(num(turned, "leader_foot_skating_ratio"), num(carried, "leader_foot_skating_ratio") - 0.05);
+              num(turned, "avg_err_m"), num(carried, "avg_err_m"), 100 * num(turned, "leader_root_jitter_m"),
+              100 * num(carried, "leader_root_jitter_m"));
+  EXPECT_LE(num(turned, "leader_foot_skating_ratio"), num(carried, "leader_foot_skating_ratio") - 0.03);
   EXPECT_LE(num(turned, "avg_err_m"), 0.12);
   EXPECT_LE(num(carried, "avg_err_m"), 0.12);
   EXPECT_LE(num(turned, "leader_bone_length_std_m"), 0.015);
+  EXPECT_GE(num(turned, "leader_root_jitter_m"), 1.5 * num(carried, "leader_root_jitter_m"));
 }
 
 TEST(BuiltinGuidance, TheAdapterCutsTheCollisionsOfTheZigzag) {

@@ -1,0 +1,20 @@
+# The turn term against the leader's root jitter (docs/guidance.md "The turn term shakes the root"):
+# leader 1 on the four walking paths x 10 seeds, the defaults with and without the turn term, with the
+# root's frame-to-frame jitter and the pelvis height beside the skating:
+#   lf ablate --config configs/ablate/walk_guidance_turn_jitter.yaml --out out/ablate/walk_turn_jitter
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
+  - "turn term 1, cap 0.35 (the defaults until 2026-12-23): guidance.pace.turn_weight=1; guidance.pace.turn_max_step=0.35"
+  - "turn term 1, cap 0.1: guidance.pace.turn_weight=1; guidance.pace.turn_max_step=0.1"
+  - "no turn term (the defaults since): guidance.pace.turn_weight=0"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, leader_pelvis_height_m, leader_root_jitter_m, follower_foot_skating_ratio, penetration_ratio]
+plot_axis: trajectory

@@ -1,0 +1,20 @@
+# The velocity channels of the carried edit (docs/guidance.md "Velocities on the last step"): leader 1
+# on the four walking paths x 10 seeds, the Pace Controller's edit written into the velocity channels at
+# every step against on the returned x0 only, with the leader's posture, root jitter and bones beside
+# the skating:
+#   lf ablate --config configs/ablate/walk_guidance_velocity.yaml --out out/ablate/walk_velocity
+kind: generate
+base: configs/generate/builtin.yaml
+set:
+  - text=two people walk together, one leading the other.
+  - length=150
+  - guidance.pace.leader=1
+  - guidance.pace.turn_weight=0
+grid:
+  - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
+variants:
+  - "velocities at every step: guidance.pace.edit_velocity=every"
+  - "velocities on the returned x0: guidance.pace.edit_velocity=final"
+seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
+metrics: [avg_err_m, leader_foot_skating_ratio, leader_foot_contact_ratio, leader_bone_length_std_m, leader_pelvis_height_m, leader_root_jitter_m, follower_foot_skating_ratio, penetration_frames]
+plot_axis: trajectory
