@@ -70,7 +70,10 @@ int main(int argc, char** argv) {
       else if (k == "--warmup") warmup = to_int("warmup", v);
       else if (k == "--precision") inference.precision = v;
       else if (k == "--attention") inference.attention = v;
-      else if (k == "--tf32") inference.tf32 = v == "1";
+      else if (k == "--tf32") {
+        LF_CHECK(v == "0" || v == "1", "lf_bench_blocks: --tf32: got '{}', expected 0 or 1", v);
+        inference.tf32 = v == "1";
+      }
       else throw lf::Error("lf_bench_blocks: unknown flag " + k +
                            " (known: device batch frames iters warmup precision attention tf32)");
     }

@@ -89,7 +89,7 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("floor_max_step", floor_max_step,
           {"floor term: runs only at the steps k <= this (k counts down to 0, the last step; 0 = the returned x0 only, "
            "so that no step after it re-poses a body that was moved down)",
-           lf::Range{0, static_cast<double>(kAllSteps)}});
+           lf::Range{0, static_cast<double>(kMaxStepIndex)}});
   v.field("turn_weight", turn_weight,
           {"turn term: at every optimised step, turn the leader's body about its root, per frame, this fraction of the "
            "way from the heading of its own walk to the heading of the path, so that the offset that carries it along "

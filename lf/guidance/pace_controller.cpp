@@ -209,7 +209,7 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   flags.late = after_window(s.k);
   flags.edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
   flags.body = s.k >= cfg_.body_min_step;
-  flags.floor = flags.body && s.k <= cfg_.floor_max_step;
+  flags.floor = flags.body && cfg_.floor_weight > 0 && s.k <= cfg_.floor_max_step;  // no graph of its own when off
   // Filled on the device: a host-to-device copy would wait for the stream.
   auto sqrt_abar = torch::full({1}, std::sqrt(s.alpha_bar), torch::TensorOptions().dtype(torch::kFloat32).device(dev));
   const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};

@@ -104,8 +104,9 @@ class TransformerBlockImpl : public torch::nn::Module {
                         const torch::Tensor& key_padding_mask);
   /// forward(x, other = x's persons swapped) for the denoiser's stacked pair x (2B, T, D) = [a; b],
   /// equal to it bit for bit, with less memory traffic: no copy of the swapped state, one LayerNorm
-  /// of x for the self-attention's AdaLN and the cross-attention's xf_norm, the AdaLNs written straight in the attention / feed-forward
-  /// dtype and the branches added to the residual without a cast pass (docs/benchmarks.md).
+  /// of x for the self-attention's AdaLN and the cross-attention's xf_norm, the AdaLNs written
+  /// straight in the attention / feed-forward dtype and the branches added to the residual without a
+  /// cast pass (docs/benchmarks.md).
   torch::Tensor forward_pair(const torch::Tensor& x, const torch::Tensor& emb, const torch::Tensor& key_padding_mask);
   VanillaSelfAttention sa_block{nullptr};
   VanillaCrossAttention ca_block{nullptr};
