@@ -6,7 +6,7 @@
 # schedule ends with the time. Needs LF_SHARED_DIR with data/ (default .gpu_shared). Run as
 #   DEADLINE=300 bash scripts/gpu_session.sh      (device call, carry [".gpu_shared"])
 # At most 8 files come back from $OUT: build.log, train_log.csv, config.yaml, the weights, bench.*.
-# TRAIN=0: only the build and the speed table (no training).
+# TRAIN=0: only the build and the speed table (no training). BLOCKS=1: lf_bench_blocks first.
 # Training across two back-to-back calls on one warm machine (build, data and checkpoint kept):
 #   TRAIN_TOTAL_S=900 DEADLINE=560 BENCH=0 bash scripts/gpu_session.sh   (steps for 900 s of training)
 #   RESUME=1 DEADLINE=560 bash scripts/gpu_session.sh                     (continues final.pt to them)
@@ -20,7 +20,8 @@ nvidia-smi --query-gpu=name,memory.total --format=csv,noheader
 echo "== $(nproc) cores; t=$(el)"
 lf_gpu_configure -DLF_BUILD_TESTS=OFF || exit 1
 rm -f "$OUT/configure.log"
-lf_gpu_build build.log lf_cli lf_bench || exit 1
+TARGETS=(lf_bench); [ "$TRAIN" = 0 ] || TARGETS+=(lf_cli); [ "${BLOCKS:-0}" = 1 ] && TARGETS+=(lf_bench_blocks)
+lf_gpu_build build.log "${TARGETS[@]}" || exit 1
 echo "== t=$(el)"
 if [ "$TRAIN" = 0 ]; then :
 elif [ "$RESUME" = 1 ] && [ -f out/train/builtin/final.pt ] && [ -f out/train/builtin/session.env ]; then
@@ -56,6 +57,12 @@ ls -l "$OUT"
 echo "== trained; t=$(el)"
 fi
 [ "$BENCH" = 1 ] || exit 0
+if [ "${BLOCKS:-0}" = 1 ]; then  # the block stack, general vs pair form (apps/bench/blocks.cpp)
+  for a in "--batch 64 --precision fast" "--batch 16 --precision fast" "--batch 1 --precision fast" "--batch 64 --precision exact --tf32 1"; do
+    timeout 60 "$B/apps/bench/lf_bench_blocks" --device cuda --iters 10 --attention fused $a | tee -a "$OUT/blocks.txt"
+  done
+  echo "== t=$(el)"
+fi
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader | head -1)"
 qbench() {  # qbench MD FLAGS...   (QB_TIMEOUT seconds, default 45)

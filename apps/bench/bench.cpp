@@ -4,7 +4,7 @@
 //            [--sample-steps 0] [--samples 3] [--variants unguided,pace,adapter,both] [--breakdown 0|1]
 //            [--precision exact|fast] [--tf32 0|1] [--attention auto|fused|matmul] [--cuda-graph 0|1]
 //            [--cfg-weight 3.5] [--mean F] [--std F] [--trajectory F] [--label TEXT] [--markdown F]
-//            [--deviation 0|1] [--skip-clear 0|1]
+//            [--deviation 0|1] [--skip-clear 0|1] [--guidance key=value]...
 // Times one denoiser call as the sampler makes it (the doubled classifier-free-guidance batch
 // 2 x B, casts and CUDA graph included) and the text encoder at batch B (medians of --iters after
 // --warmup). With --sample-steps N > 0, each variant — unguided, Pace Controller only, adapter only,
@@ -15,9 +15,10 @@
 // max abs). --breakdown 1 adds one run of "both" with a synchronising timer around each term.
 // Weights are random, N(0, 0.02) everywhere (speed does not depend on them), unless --checkpoint
 // names an archive of the --model's sizes. --skip-clear 0 runs the adapter's optimiser at every
-// active step, colliding or not (adapter.skip_clear false). The block stack alone, in its general and
-// its pair form: lf_bench_blocks (apps/bench/blocks.cpp). Prints one JSON object; --markdown F
-// also writes a table (docs/benchmarks.md).
+// active step, colliding or not (adapter.skip_clear false). --guidance pace.opt_iters=5 (repeatable)
+// overrides a field of the guidance config, as `--set guidance.…` does in lf generate. The block
+// stack alone, in its general and its pair form: lf_bench_blocks (apps/bench/blocks.cpp). Prints one
+// JSON object; --markdown F also writes a table (docs/benchmarks.md).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -57,6 +58,7 @@ struct Flags {
   std::string checkpoint, trajectory, label, markdown;
   double cfg_weight = 3.5;
   bool skip_clear = true;  ///< adapter.skip_clear
+  std::vector<std::string> guidance_sets;  ///< "pace.x=v", applied to every guided variant
   lf::model::InferenceConfig inference;
 };
 
@@ -94,14 +96,17 @@ Flags parse(int argc, char** argv) {
     else if (k == "cuda-graph") f.inference.cuda_graph = to_bool(k, v);
     else if (k == "cfg-weight") f.cfg_weight = std::stod(v);
     else if (k == "skip-clear") f.skip_clear = to_bool(k, v);
+    else if (k == "guidance") f.guidance_sets.push_back(v);
     else {
-      std::string known = "tf32 cuda-graph cfg-weight skip-clear";
+      std::string known = "tf32 cuda-graph cfg-weight skip-clear guidance";
       for (const auto& [name, p] : strings) known += " " + name;
       for (const auto& [name, p] : ints) known += " " + name;
       throw lf::Error("lf_bench: unknown flag --" + k + " (known: " + known + ")");
     }
   }
   f.inference.validate();
+  lf::guidance::GuidanceConfig probe;  // a bad --guidance fails here, before the model is built
+  lf::io::apply_overrides(probe, f.guidance_sets);
   LF_CHECK(f.batch >= 1 && f.samples >= 1, "lf_bench: --batch and --samples must be at least 1");
   return f;
 }
@@ -226,6 +231,11 @@ int main(int argc, char** argv) {
     }
     j.set("cfg_batch", f.cfg_weight == 1.0 ? B : 2 * B);
     j.set("adapter_skip_clear", f.skip_clear);
+    if (!f.guidance_sets.empty()) {
+      std::string joined;
+      for (const auto& g : f.guidance_sets) joined += (joined.empty() ? "" : "; ") + g;
+      j.set("guidance", joined);
+    }
     j.set("denoiser_call_s", median(den));
     j.set("text_encoder_s", median(txt));
 
@@ -246,6 +256,7 @@ int main(int argc, char** argv) {
       auto sched = lf::diffusion::sampling_schedule(dc);
       auto config_of = [&f](const std::string& v) {
         lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
+        lf::io::apply_overrides(gc, f.guidance_sets);
         gc.adapter.skip_clear = f.skip_clear;
         LF_CHECK(v == "unguided" || v == "pace" || v == "adapter" || v == "both",
                  "lf_bench: --variants: unknown '{}' (expected unguided, pace, adapter, both)", v);
