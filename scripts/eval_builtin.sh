@@ -12,7 +12,7 @@
 # walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
 # walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
 # walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
-# walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity.
+# walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity walk_guidance_adapter_cost.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -23,7 +23,7 @@ TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
   walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
   walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
-  walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity)
+  walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity walk_guidance_adapter_cost)
 mkdir -p "$OUT/configs"
 [ -d data/lf-mocap ] || $LF dataset --config configs/data/lf_mocap.yaml --out data/lf-mocap --quiet
 # LF_MODEL_SETS: the candidate's sizes where they differ from configs/generate/builtin.yaml, e.g.

@@ -1,6 +1,9 @@
 # Paper Table 2: the trajectory is given for person 1, person 2, or both.
 base: configs/generate/tiny.yaml
 set:
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.iters=30
+  - guidance.adapter.lr=0.02
   - assets.checkpoint=out/intergen-tiny.pt
   - length=120
 variants:

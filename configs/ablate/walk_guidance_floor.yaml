@@ -5,6 +5,9 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.iters=30
+  - guidance.adapter.lr=0.02
   # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
   - guidance.pace.turn_weight=1
   - guidance.pace.turn_max_step=0.35

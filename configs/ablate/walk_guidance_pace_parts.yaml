@@ -5,6 +5,9 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.iters=30
+  - guidance.adapter.lr=0.02
   # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
   - guidance.pace.floor_weight=0.25
   - guidance.pace.floor_max_step=100000

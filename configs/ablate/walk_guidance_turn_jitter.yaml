@@ -5,6 +5,9 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.iters=30
+  - guidance.adapter.lr=0.02
   - text=two people walk together, one leading the other.
   - length=150
   - guidance.pace.leader=1

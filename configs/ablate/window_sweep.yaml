@@ -2,6 +2,9 @@
 # horizon), on the demo generation. Paths are relative to the repository root.
 base: configs/generate/tiny.yaml
 set:
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.iters=30
+  - guidance.adapter.lr=0.02
   - assets.checkpoint=out/intergen-tiny.pt
   - trajectory=[configs/trajectories/circle_r1.csv]
   - length=120

@@ -60,13 +60,13 @@ struct AdapterConfig : lf::Config {
   bool enabled = true;
   std::vector<double> window{0.7, 0.0};    ///< {hi, lo} (same units as window_unit)
   std::string window_unit = "fraction";    ///< "fraction" | "step"
-  int64_t num_steps = 6;                   ///< steps, evenly spread inside the window, where it runs
+  int64_t num_steps = 2;                   ///< steps, evenly spread inside the window, where it runs (2: its first and last)
   double delta = 0.2;                      ///< L_joint hinge distance between same-index joints (m)
   double capsule_margin = 0.02;            ///< extra clearance in the capsule hinge loss (m)
   double lambda_velocity = 0.1;            ///< weight of L_velocity (velocity similarity penalty)
   double velocity_margin = 0.9;            ///< L_velocity counts max(0, cos - margin) per joint and frame (<= -1: plain cosines)
-  int64_t iters = 30;                      ///< optimiser iterations on the follower per run
-  double lr = 0.02;                        ///< Adam learning rate (m) on the follower's offsets
+  int64_t iters = 15;                      ///< optimiser iterations on the follower per run
+  double lr = 0.04;                        ///< Adam learning rate (m) on the follower's offsets
   double push_m = 0.05;                    ///< reverse-motion margin added to the penetration depth (m)
   std::string frames = "all";              ///< offsets of the "colliding" frames only, or of "all" frames (smoothed)
   double smooth_sigma = 5;                 ///< frames = all: Gaussian smoothing of the follower's offset over frames

@@ -140,7 +140,7 @@ TEST(Cli, GenerateWithATrajectoryGuidesTheLeaderAndReportsMetrics) {
   const auto& g = m.at("guidance");
   EXPECT_EQ(g.at("pace").at("optimised_steps").as_int(), 50);
   EXPECT_EQ(g.at("pace").at("replaced_steps").as_int(), 21);
-  EXPECT_EQ(g.at("adapter").at("runs").as_int(), 6);  // adapter.num_steps
+  EXPECT_EQ(g.at("adapter").at("runs").as_int(), 2);  // adapter.num_steps: the window's first and last step
   // The resampled target is written next to the motion, 60 rows + header.
   std::ifstream csv(tmp.file("on/trajectory_2.csv"));
   int lines = 0;

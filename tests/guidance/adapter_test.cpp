@@ -74,6 +74,8 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   auto ja = lf::motion::positions(lead);
   EXPECT_EQ(penetration(ja, jb1, cfg.capsules).colliding.sum().item<int64_t>(), r.collision_frames_after);
   // Through the hook: only at its active steps.
+  // The defaults run at the window's first step (t/T = 0.7: k = 35 of the respaced 50) and its last (k = 0).
+  EXPECT_EQ(a.active_steps(), (std::vector<int64_t>{35, 0}));
   diffusion::StepState s;
   s.k = 20;  // not an active step
   s.x0 = x0.clone();
@@ -81,7 +83,7 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
   s.alpha_bar = 0.25;
   a.after_model(s);
   EXPECT_TRUE(torch::equal(s.x0, x0));
-  s.k = 28;
+  s.k = 35;
   a.after_model(s);
   EXPECT_TRUE(torch::equal(s.x0, out));
   // carry_edit: x_t moved by sqrt(abar) times the edit, so DDIM keeps the network's noise estimate.

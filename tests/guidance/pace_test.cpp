@@ -94,9 +94,13 @@ TEST(Window, FractionOfDdim50IsTheMidStage) {
   mid.num_steps = 3;
   Adapter a(mid, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
   EXPECT_EQ(a.active_steps(), (std::vector<int64_t>{35, 25, 15}));
-  // The default acts until the end: 6 steps from the window's start down to the last step.
+  // The default acts until the end: the window's first step and the last.
   Adapter d(AdapterConfig{}, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
-  EXPECT_EQ(d.active_steps(), (std::vector<int64_t>{35, 28, 21, 14, 7, 0}));
+  EXPECT_EQ(d.active_steps(), (std::vector<int64_t>{35, 0}));
+  AdapterConfig six;  // the defaults until 2026-12-24: 6 steps spread evenly down to the last
+  six.num_steps = 6;
+  Adapter e(six, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
+  EXPECT_EQ(e.active_steps(), (std::vector<int64_t>{35, 28, 21, 14, 7, 0}));
 }
 
 TEST(GuidanceConfigTest, ValidationAndKeys) {
