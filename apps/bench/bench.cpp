@@ -106,7 +106,13 @@ Flags parse(int argc, char** argv) {
   }
   f.inference.validate();
   lf::guidance::GuidanceConfig probe;  // a bad --guidance fails here, before the model is built
-  lf::io::apply_overrides(probe, f.guidance_sets);
+  try {
+    lf::io::apply_overrides(probe, f.guidance_sets);
+  } catch (const lf::Error& e) {  // name this tool's flag, not lf's --set
+    std::string msg = e.what();
+    if (msg.rfind("--set ", 0) == 0) msg = "--guidance " + msg.substr(6);
+    throw lf::Error("lf_bench: " + msg);
+  }
   LF_CHECK(f.batch >= 1 && f.samples >= 1, "lf_bench: --batch and --samples must be at least 1");
   return f;
 }
