@@ -58,7 +58,8 @@ struct Flags {
   std::string checkpoint, trajectory, label, markdown;
   double cfg_weight = 3.5;
   bool skip_clear = true;  ///< adapter.skip_clear
-  std::vector<std::string> guidance_sets;  ///< "pace.x=v", applied to every guided variant
+  std::vector<std::string> guidance_sets;  ///< --guidance "pace.x=v", in order (reported in the JSON)
+  lf::guidance::GuidanceConfig guidance;   ///< the defaults with them applied: every guided variant's base
   lf::model::InferenceConfig inference;
 };
 
@@ -105,14 +106,7 @@ Flags parse(int argc, char** argv) {
     }
   }
   f.inference.validate();
-  lf::guidance::GuidanceConfig probe;  // a bad --guidance fails here, before the model is built
-  try {
-    lf::io::apply_overrides(probe, f.guidance_sets);
-  } catch (const lf::Error& e) {  // name this tool's flag, not lf's --set
-    std::string msg = e.what();
-    if (msg.rfind("--set ", 0) == 0) msg = "--guidance " + msg.substr(6);
-    throw lf::Error("lf_bench: " + msg);
-  }
+  lf::io::apply_overrides(f.guidance, f.guidance_sets, "--guidance");  // before the model is built
   LF_CHECK(f.batch >= 1 && f.samples >= 1, "lf_bench: --batch and --samples must be at least 1");
   return f;
 }
@@ -261,8 +255,7 @@ int main(int argc, char** argv) {
       std::vector<lf::guidance::Trajectory> trajs(static_cast<size_t>(B), path);
       auto sched = lf::diffusion::sampling_schedule(dc);
       auto config_of = [&f](const std::string& v) {
-        lf::guidance::GuidanceConfig gc;  // defaults: both terms on, leader 1
-        lf::io::apply_overrides(gc, f.guidance_sets);
+        lf::guidance::GuidanceConfig gc = f.guidance;  // defaults (both terms on, leader 1) + --guidance
         gc.adapter.skip_clear = f.skip_clear;
         LF_CHECK(v == "unguided" || v == "pace" || v == "adapter" || v == "both",
                  "lf_bench: --variants: unknown '{}' (expected unguided, pace, adapter, both)", v);

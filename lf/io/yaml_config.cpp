@@ -386,11 +386,11 @@ void load_config(const std::string& yaml_path, Config& cfg) {
   load_config_string(read_file(yaml_path), yaml_path, cfg);
 }
 
-void apply_overrides(Config& cfg, const std::vector<std::string>& sets) {
+void apply_overrides(Config& cfg, const std::vector<std::string>& sets, const std::string& flag) {
   for (const auto& set : sets) {
-    std::string source = "--set " + set;
+    std::string source = flag + " " + set;
     auto eq = set.find('=');
-    LF_CHECK(eq != std::string::npos, "{}: expected key=value (e.g. --set sampler.steps=50)", source);
+    LF_CHECK(eq != std::string::npos, "{}: expected key=value (a.b.c=value)", source);
     std::string key = set.substr(0, eq), text = set.substr(eq + 1);
     std::vector<std::string> parts;
     for (size_t b = 0;;) {
@@ -413,7 +413,7 @@ void apply_overrides(Config& cfg, const std::vector<std::string>& sets) {
   try {
     validate_all(cfg);
   } catch (const Error& e) {
-    throw Error(fmt::format("after --set overrides: {}", e.what()));
+    throw Error(fmt::format("after {} overrides: {}", flag, e.what()));
   }
 }
 

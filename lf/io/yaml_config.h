@@ -24,8 +24,9 @@ void load_config(const std::string& yaml_path, lf::Config& cfg);
 void load_config_string(const std::string& yaml_text, const std::string& name, lf::Config& cfg);
 
 /// Applies "a.b=value" overrides in order (value parsed as a YAML scalar or flow sequence, e.g.
-/// `guidance.window=[0.7, 0.3]`), then runs lf::validate_all. Throws lf::Error naming the `--set`.
-void apply_overrides(lf::Config& cfg, const std::vector<std::string>& sets);
+/// `guidance.window=[0.7, 0.3]`), then runs lf::validate_all. Throws lf::Error naming the override
+/// as `flag` gave it (`--set` for lf's apps; a tool with its own flag names that one).
+void apply_overrides(lf::Config& cfg, const std::vector<std::string>& sets, const std::string& flag = "--set");
 
 /// Every field of `cfg` as YAML (groups as nested maps), each line commented with its help text
 /// and allowed values. load_config_string(to_yaml(cfg)) reproduces cfg exactly.

@@ -80,10 +80,10 @@ std::string load_error(const std::string& yaml) {
   return "";
 }
 
-std::string set_error(const std::vector<std::string>& sets) {
+std::string set_error(const std::vector<std::string>& sets, const std::string& flag = "--set") {
   Top t;
   try {
-    apply_overrides(t, sets);
+    apply_overrides(t, sets, flag);
   } catch (const lf::Error& e) {
     std::string m = e.what();
     EXPECT_EQ(m.find('\n'), std::string::npos) << "multi-line error: " << m;
@@ -255,13 +255,18 @@ TEST(YamlConfig, OverrideErrorsNameTheSetAndTheKey) {
             "sampler: steps, eta, strategy, window, deep");
   EXPECT_EQ(set_error({"smpler.steps=3"}).rfind("--set smpler.steps=3: smpler: unknown key (did you mean sampler?)", 0),
             0u);
-  EXPECT_EQ(set_error({"sampler.steps"}), "--set sampler.steps: expected key=value (e.g. --set sampler.steps=50)");
+  EXPECT_EQ(set_error({"sampler.steps"}), "--set sampler.steps: expected key=value (a.b.c=value)");
   EXPECT_EQ(set_error({"sampler..steps=3"}), "--set sampler..steps=3: malformed key 'sampler..steps' (expected a.b.c=value)");
   EXPECT_EQ(set_error({"=3"}), "--set =3: malformed key '' (expected a.b.c=value)");
   EXPECT_EQ(set_error({"sampler=3"}),
             "--set sampler=3: sampler: got '3', expected a map with keys: steps, eta, strategy, window, deep");
   EXPECT_EQ(set_error({"seed.x=3"}), "--set seed.x=3: seed: got a map, expected an integer >= 0");
   EXPECT_EQ(set_error({"sampler.window=[0.5]"}), "after --set overrides: sampler.window: expected 2 values, got 1");
+  // A tool with its own override flag (lf_bench --guidance) is named by it.
+  EXPECT_EQ(set_error({"sampler.eta=2"}, "--guidance"),
+            "--guidance sampler.eta=2: sampler.eta: got 2, expected a number in [0, 1]");
+  EXPECT_EQ(set_error({"sampler.window=[0.5]"}, "--guidance"),
+            "after --guidance overrides: sampler.window: expected 2 values, got 1");
   std::string m = set_error({"layers=[1, 2"});
   EXPECT_EQ(m.rfind("--set layers=[1, 2: layers: cannot parse value '[1, 2' as YAML", 0), 0u) << m;
   // A failing override leaves the config as it was.
