@@ -1,9 +1,9 @@
 // tests/guidance/body_terms_test.cpp — the Pace Controller's skeleton and floor terms
-// (pace.bone_weight, pace.floor_weight, pace.body_min_step, pace.floor_max_step; lf/guidance/pace_controller.h) on a real
-// mocap leader that was stretched and lifted: the skeleton term restores the sample's own (median)
-// bone lengths without moving the root, the floor term puts the lowest foot joint on y = 0, both act
-// only at steps k >= body_min_step (the floor term also k <= floor_max_step), the follower is left bit for bit, and a partial weight is a
-// partial step.
+// (pace.bone_weight, pace.floor_weight, pace.body_min_step, pace.floor_max_step;
+// lf/guidance/pace_controller.h) on a real mocap leader that was stretched and lifted: the skeleton
+// term restores the sample's own (median) bone lengths without moving the root, the floor term puts
+// the lowest foot joint on y = 0, both act only at steps k >= body_min_step (the floor term also only
+// at k <= floor_max_step), the follower is left bit for bit, and a partial weight is a partial step.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
