@@ -169,22 +169,31 @@ torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Te
 }
 
 torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::Tensor& mask,
-                                const torch::Tensor& tmask, const BatchTotals& totals) {
+                                const torch::Tensor& tmask, const BatchTotals& totals,
+                                const torch::Tensor& contact_joints) {
   check_person_joints(pred_joints, "FC prediction joints (B, T, 22, 3)");
   check_masks(pred_joints, mask, tmask);
+  const bool given = contact_joints.defined();
+  if (given) {
+    check_person_joints(contact_joints, "FC contact joints (B, T, 22, 3)");
+    LF_CHECK(contact_joints.sizes() == pred_joints.sizes(), "FC: the contact joints must have the prediction's shape");
+  }
   auto opts = pred_joints.options();
   auto fids = torch::tensor(std::vector<int64_t>(kFootJoints.begin(), kFootJoints.end()),
                             torch::TensorOptions().dtype(torch::kInt64).device(pred_joints.device()));
-  auto feet = pred_joints.index_select(2, fids);                     // (B, T, 4, 3)
-  auto vel = feet.slice(1, 1) - feet.slice(1, 0, -1);                // (B, T-1, 4, 3)
-  auto height = feet.slice(1, 0, -1).select(-1, 1);                  // (B, T-1, 4)
+  auto feet_velocity = [&](const torch::Tensor& joints) {  // (B, T, 22, 3) -> (B, T-1, 4, 3), (B, T-1, 4)
+    auto feet = joints.index_select(2, fids);                         // (B, T, 4, 3)
+    return std::make_pair(feet.slice(1, 1) - feet.slice(1, 0, -1), feet.slice(1, 0, -1).select(-1, 1));
+  };
+  auto [vel, height] = feet_velocity(pred_joints);                    // (B, T-1, 4, 3), (B, T-1, 4)
+  auto [cvel, cheight] = given ? feet_velocity(contact_joints.to(opts).detach()) : std::make_pair(vel, height);
   const double ha = motion::kFootHeightThresh[0], hf = motion::kFootHeightThresh[1];
   auto h_thresh = torch::tensor({ha, hf, ha, hf}, torch::kFloat64).to(opts);  // same rounding as upstream
   auto v_thresh = torch::full({4}, kFootVelThresh, torch::kFloat64).to(opts);
-  auto v2 = vel.select(-1, 0).pow(2) + vel.select(-1, 1).pow(2) + vel.select(-1, 2).pow(2);
-  auto contact = ((v2 < v_thresh) & (height < h_thresh)).to(opts.dtype());  // (B, T-1, 4), no gradient
-  auto lv = vel.pow(2).mean(-1);                                            // (B, T-1, 4)
-  auto l = (lv * contact).sum(-1) / (contact.sum(-1) + kMaskEps);           // (B, T-1)
+  auto v2 = cvel.select(-1, 0).pow(2) + cvel.select(-1, 1).pow(2) + cvel.select(-1, 2).pow(2);
+  auto contact = ((v2 < v_thresh) & (cheight < h_thresh)).to(opts.dtype());  // (B, T-1, 4), no gradient
+  auto lv = vel.pow(2).mean(-1);                                              // (B, T-1, 4)
+  auto l = (lv * contact).sum(-1) / (contact.sum(-1) + kMaskEps);             // (B, T-1)
   return over_batch(per_sample(l, mask.slice(1, 0, -1).to(opts)), tmask.to(opts), totals);
 }
 
@@ -216,7 +225,7 @@ LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target,
     auto pp = pj.select(2, i), tp = tj.select(2, i);  // (B, T, 22, 3)
     vel = velocity_loss(pp, tp, m, tm, totals) * w.vel;
     bl = bone_length_loss(pp, tp, m, tm, totals) * w.bl;
-    fc = foot_contact_loss(pp, m, tm, totals) * w.fc;
+    fc = foot_contact_loss(pp, m, tm, totals, w.fc_target_contacts ? tp : torch::Tensor()) * w.fc;
     sum = vel + bl + fc;
   };
   person(0, r.vel_a, r.bl_a, r.fc_a, r.a);

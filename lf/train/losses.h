@@ -41,6 +41,10 @@ struct LossWeights {
   double vel = 30.0;
   double bl = 10.0;
   double fc = 30.0;
+  /// Which motion's contacts gate FC: false = the prediction's (InterGen), true = the target's
+  /// (the ground truth's own foot contacts, by the same test: a predicted foot is penalised for
+  /// moving where the recorded foot stands, and a body that stops moving its feet earns nothing).
+  bool fc_target_contacts = false;
 };
 
 /// Every named term (already weighted), 0-dim tensors. Keys as in the golden losses.json.
@@ -93,8 +97,11 @@ torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Te
                                 const BatchTotals& totals = {});
 /// FC: contacts detected on the PREDICTION (|v|^2 < 0.001 and height < (0.12, 0.05, 0.12, 0.05)
 /// for joints 7, 10, 8, 11), penalising their squared velocity. pred_joints (B, T, 22, 3).
+/// contact_joints (B, T, 22, 3), when defined, is the motion the contacts are detected on instead
+/// (the target: LossWeights::fc_target_contacts); the squared velocity is still the prediction's.
 torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::Tensor& mask,
-                                const torch::Tensor& tmask, const BatchTotals& totals = {});
+                                const torch::Tensor& tmask, const BatchTotals& totals = {},
+                                const torch::Tensor& contact_joints = {});
 
 // ---- the full objective ---------------------------------------------------------------------
 

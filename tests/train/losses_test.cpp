@@ -157,6 +157,53 @@ TEST(TrainLossGrad, PersonTermsMatchFiniteDifferences) {
             kGradTol);
 }
 
+TEST(TrainLossGrad, TargetContactFootTermMatchesFiniteDifferences) {
+  SmallJoints s;
+  auto pp = s.pred.select(2, 0).contiguous(), tp = s.tgt.select(2, 0).contiguous();  // (2, 4, 22, 3)
+  auto fc = tr::foot_contact_loss(pp, s.mask, s.tmask, {}, tp);
+  EXPECT_GT(fc.item<double>(), 0);  // the real motion's feet are down: contacts detected on the target
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::foot_contact_loss(p, s.mask, s.tmask, {}, tp); },
+                             pp),
+            kGradTol);
+}
+
+/// One person, 5 frames, every foot joint on the floor (y = 0.01); the feet move along x by `step`
+/// metres a frame, the rest of the body stays at the origin. (1, 5, 22, 3)
+torch::Tensor feet_moving(double step) {
+  auto j = torch::zeros({1, 5, 22, 3}, torch::kFloat64);
+  for (int64_t f : {7, 10, 8, 11}) {
+    for (int64_t t = 0; t < 5; ++t) {
+      j[0][t][f][0] = step * static_cast<double>(t);
+      j[0][t][f][1] = 0.01;
+    }
+  }
+  return j;
+}
+
+TEST(TrainLossSemantics, TargetContactsPenaliseASlidingFootThePredictionsOwnContactsMiss) {
+  auto mask = torch::ones({1, 5}, torch::kFloat64), tmask = torch::ones({1}, torch::kFloat64);
+  auto planted = feet_moving(0.0), sliding = feet_moving(0.1), creeping = feet_moving(0.02);
+  // A foot sliding 0.1 m a frame (|v|^2 = 0.01 > 0.001) is no contact by the prediction's own test,
+  // so InterGen's term ignores it; where the recorded foot stands it costs mean_xyz(v^2) = 0.01 / 3.
+  EXPECT_EQ(tr::foot_contact_loss(sliding, mask, tmask).item<double>(), 0.0);
+  EXPECT_NEAR(tr::foot_contact_loss(sliding, mask, tmask, {}, planted).item<double>(), 0.01 / 3, 1e-9);
+  // A foot creeping 0.02 m a frame is a contact by the prediction's test and is penalised there
+  // (0.0004 / 3); where the recorded foot swings (0.1 m a frame) the target's test finds none.
+  EXPECT_NEAR(tr::foot_contact_loss(creeping, mask, tmask).item<double>(), 0.0004 / 3, 1e-9);
+  EXPECT_EQ(tr::foot_contact_loss(creeping, mask, tmask, {}, sliding).item<double>(), 0.0);
+  // Standing still where the target stands costs nothing either way.
+  EXPECT_EQ(tr::foot_contact_loss(planted, mask, tmask, {}, planted).item<double>(), 0.0);
+  // The contacts carry no gradient: only the prediction's velocity does.
+  auto target = planted.clone().requires_grad_(true);
+  auto pred = sliding.clone().requires_grad_(true);
+  auto g = torch::autograd::grad({tr::foot_contact_loss(pred, mask, tmask, {}, target)}, {pred, target},
+                                 /*grad_outputs=*/{}, /*retain_graph=*/false, /*create_graph=*/false,
+                                 /*allow_unused=*/true);
+  EXPECT_GT(g[0].abs().sum().item<double>(), 0);
+  EXPECT_FALSE(g[1].defined() && g[1].abs().sum().item<double>() > 0);
+  EXPECT_THROW(tr::foot_contact_loss(sliding, mask, tmask, {}, planted.slice(1, 0, 4)), lf::Error);
+}
+
 TEST(TrainLossGrad, SimpleAndTotalMatchFiniteDifferences) {
   auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, 2);  // (2, 2, 524)
   auto norm = golden_normalizer();
@@ -170,6 +217,30 @@ TEST(TrainLossGrad, SimpleAndTotalMatchFiniteDifferences) {
   EXPECT_LT(scaled_gradcheck(
                 [&](const torch::Tensor& p) { return tr::compute_losses(p, target, mask, tmask, norm).total; }, pred),
             kGradTol);
+}
+
+TEST(TrainLossSemantics, FcTargetContactsSwitchesTheFootTermOfBothPersonsOnly) {
+  auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, 8);  // (2, 8, 524)
+  auto norm = golden_normalizer();
+  auto target = norm.normalize(raw);
+  auto gen = lf::make_generator(5);
+  auto pred = target + 0.3 * lf::randn(target.sizes(), gen).to(torch::kFloat64);
+  auto mask = torch::ones({2, 8}, torch::kFloat64), tmask = torch::ones({2}, torch::kFloat64);
+  tr::LossWeights w;
+  auto own = tr::compute_losses(pred, target, mask, tmask, norm, w);
+  w.fc_target_contacts = true;
+  auto tgt = tr::compute_losses(pred, target, mask, tmask, norm, w);
+  auto joints = [&](const torch::Tensor& x, int64_t person) {  // (2, 8, 524) -> (2, 8, 22, 3)
+    return lf::motion::slice(norm.denormalize(x.view({2, 8, 2, 262})), lf::motion::kPos)
+        .reshape({2, 8, 2, 22, 3}).select(2, person);
+  };
+  for (int64_t person : {0, 1}) {
+    auto expect = tr::foot_contact_loss(joints(pred, person), mask, tmask, {}, joints(target, person)) * w.fc;
+    EXPECT_NEAR((person == 0 ? tgt.fc_a : tgt.fc_b).item<double>(), expect.item<double>(), 1e-12);
+  }
+  EXPECT_NE(tgt.fc_a.item<double>(), own.fc_a.item<double>());  // the switch changed the term ...
+  EXPECT_EQ(tgt.vel_a.item<double>(), own.vel_a.item<double>());  // ... and nothing else
+  EXPECT_EQ(tgt.simple.item<double>(), own.simple.item<double>());
 }
 
 // ---- semantics ----------------------------------------------------------------------------
