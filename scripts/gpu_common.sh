@@ -11,12 +11,17 @@ B="${LF_GPU_BUILD:-build-gpu}"
 OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
 
 # lf_gpu_configure [extra cmake -D...]: Release, the wheel's libtorch, warnings not fatal; prints the
-# "-- lf:" lines (libtorch, fmt, CUDA graphs, ...).
+# "-- lf:" lines (libtorch, fmt, CUDA graphs, ...). Unity batches of LF_GPU_UNITY_BATCH (default 4)
+# sources: with Make, a target's sources start compiling only once the targets it links are built,
+# so the module chain (core -> ... -> experiment) runs one batch after another, and batches of 16
+# left most of the 16 cores idle (a fresh lf_cli build took 330-350 s); Ninja, where the machine has
+# it, compiles the modules' batches side by side.
 lf_gpu_configure() {
-  local prefix
+  local prefix gen=()
   prefix="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')" || return 1
-  cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
-    -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF "$@" > "$OUT/configure.log" 2>&1 \
+  [ -f "$B/CMakeCache.txt" ] || ! command -v ninja > /dev/null || gen=(-G Ninja)
+  cmake -S . -B "$B" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
+    -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF -DLF_UNITY_BATCH_SIZE="${LF_GPU_UNITY_BATCH:-4}" "$@" > "$OUT/configure.log" 2>&1 \
     || { tail -40 "$OUT/configure.log"; return 1; }
   grep -E "^-- lf:" "$OUT/configure.log"
 }
