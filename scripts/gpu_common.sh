@@ -13,13 +13,15 @@ OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
 # lf_gpu_configure [extra cmake -D...]: Release, the wheel's libtorch, warnings not fatal; prints the
 # "-- lf:" lines (libtorch, fmt, CUDA graphs, ...). Unity batches of LF_GPU_UNITY_BATCH (default 4)
 # sources: with Make, a target's sources start compiling only once the targets it links are built,
-# so the module chain (core -> ... -> experiment) runs one batch after another, and batches of 16
+# so the module chain (core -> ... -> experiment) most likely runs one batch after another: batches of 16
 # left most of the 16 cores idle (a fresh lf_cli build took 330-350 s); Ninja, where the machine has
-# it, compiles the modules' batches side by side.
+# it (LF_GPU_NINJA=0: Make), compiles the modules' batches side by side. Neither change has run on
+# the GPU machine yet (2026-12-24: no machine started); batches of 4 build lf_cli here with
+# warnings as errors.
 lf_gpu_configure() {
   local prefix gen=()
   prefix="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')" || return 1
-  [ -f "$B/CMakeCache.txt" ] || ! command -v ninja > /dev/null || gen=(-G Ninja)
+  [ -f "$B/CMakeCache.txt" ] || [ "${LF_GPU_NINJA:-1}" = 0 ] || ! command -v ninja > /dev/null || gen=(-G Ninja)
   cmake -S . -B "$B" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH="$prefix" -DLF_SHARED_DIR="$LF_SHARED_DIR" \
     -DLF_PYTHON="$PY" -DLF_WARNINGS_AS_ERRORS=OFF -DLF_UNITY_BATCH_SIZE="${LF_GPU_UNITY_BATCH:-4}" "$@" > "$OUT/configure.log" 2>&1 \
     || { tail -40 "$OUT/configure.log"; return 1; }
