@@ -33,7 +33,7 @@ void LossWeightsConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("vel", w.vel, {"weight of the joint velocities (VEL_A, VEL_B)", nonneg});
   v.field("bl", w.bl, {"weight of the bone lengths (BL_A, BL_B)", nonneg});
   v.field("fc", w.fc, {"weight of the foot contact term (FC_A, FC_B): squared foot velocity where the prediction "
-                       "has the foot down", nonneg});
+                       "(or, with fc_target_contacts, the target) has the foot down", nonneg});
   v.field("fc_target_contacts", w.fc_target_contacts,
           {"FC penalises the predicted feet where the TARGET's feet are down (the ground truth's contacts), "
            "not where the prediction's are (InterGen): standing still no longer lowers the term"});

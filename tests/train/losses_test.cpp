@@ -118,6 +118,19 @@ struct SmallJoints {
   }
 };
 
+/// The first two golden pair motions, their first `frames` frames, normalised (target) and with
+/// N(0, scale^2) noise added (pred), both (2, frames, 524).
+struct NoisyPair {
+  lf::motion::Normalizer norm = golden_normalizer();
+  torch::Tensor target, pred;
+  NoisyPair(int64_t frames, uint64_t seed, double scale) {
+    auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, frames);
+    target = norm.normalize(raw);
+    auto gen = lf::make_generator(seed);
+    pred = target + scale * lf::randn(target.sizes(), gen).to(torch::kFloat64);
+  }
+};
+
 /// gradcheck_error of f at x, with f rescaled so that its largest gradient entry is 1 (the check
 /// is then relative). Also asserts the gradient is non-trivial.
 double scaled_gradcheck(const std::function<torch::Tensor(const torch::Tensor&)>& f, const torch::Tensor& x) {
@@ -205,11 +218,9 @@ TEST(TrainLossSemantics, TargetContactsPenaliseASlidingFootThePredictionsOwnCont
 }
 
 TEST(TrainLossGrad, SimpleAndTotalMatchFiniteDifferences) {
-  auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, 2);  // (2, 2, 524)
-  auto norm = golden_normalizer();
-  auto target = norm.normalize(raw);
-  auto gen = lf::make_generator(3);
-  auto pred = target + 0.05 * lf::randn(target.sizes(), gen).to(torch::kFloat64);
+  NoisyPair s(2, 3, 0.05);  // (2, 2, 524)
+  const auto& norm = s.norm;
+  const auto &target = s.target, &pred = s.pred;
   auto mask = torch::tensor({1., 1., 1., 0.}, torch::kFloat64).view({2, 2});
   auto tmask = torch::tensor({1., 0.}, torch::kFloat64);
   auto p4 = pred.view({2, 2, 2, 262}), t4 = target.view({2, 2, 2, 262});
@@ -219,12 +230,12 @@ TEST(TrainLossGrad, SimpleAndTotalMatchFiniteDifferences) {
             kGradTol);
 }
 
+// ---- semantics ----------------------------------------------------------------------------
+
 TEST(TrainLossSemantics, FcTargetContactsSwitchesTheFootTermOfBothPersonsOnly) {
-  auto raw = golden("loss_motions_raw.npy").to(torch::kFloat64).slice(0, 0, 2).slice(1, 0, 8);  // (2, 8, 524)
-  auto norm = golden_normalizer();
-  auto target = norm.normalize(raw);
-  auto gen = lf::make_generator(5);
-  auto pred = target + 0.3 * lf::randn(target.sizes(), gen).to(torch::kFloat64);
+  NoisyPair s(8, 5, 0.3);  // (2, 8, 524)
+  const auto& norm = s.norm;
+  const auto &target = s.target, &pred = s.pred;
   auto mask = torch::ones({2, 8}, torch::kFloat64), tmask = torch::ones({2}, torch::kFloat64);
   tr::LossWeights w;
   auto own = tr::compute_losses(pred, target, mask, tmask, norm, w);
@@ -242,8 +253,6 @@ TEST(TrainLossSemantics, FcTargetContactsSwitchesTheFootTermOfBothPersonsOnly) {
   EXPECT_EQ(tgt.vel_a.item<double>(), own.vel_a.item<double>());  // ... and nothing else
   EXPECT_EQ(tgt.simple.item<double>(), own.simple.item<double>());
 }
-
-// ---- semantics ----------------------------------------------------------------------------
 
 TEST(TrainLossSemantics, GeometricTermsIgnoreSamplesAboveTBarButRoDoesNot) {
   SmallJoints s;
