@@ -1,5 +1,5 @@
 # The built-in model's guidance on the walking paths at higher classifier-free guidance weights
-# (docs/guidance.md "The guidance weight and the pace"): text only, the model walks faster at a higher
+# (docs/guidance.md "The guidance weight"): text only, the model walks faster at a higher
 # CFG weight (held out: 0.98 m/s at 3.5, 1.91 m/s at 6); leader 1, the four walking paths x 5 seeds.
 #   lf ablate --config configs/ablate/walk_guidance_cfg.yaml --out out/ablate/walk_cfg
 kind: generate
