@@ -3,9 +3,9 @@ kind: eval
 method: guided
 base: configs/eval/interhuman.yaml
 set:
-  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
-  - guidance.adapter.iters=30
-  - guidance.adapter.lr=0.02
+  - generate.guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - generate.guidance.adapter.iters=30
+  - generate.guidance.adapter.lr=0.02
   - protocol.methods=[guided]
   - protocol.replications=5
 grid:

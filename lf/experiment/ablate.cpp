@@ -278,21 +278,15 @@ std::map<std::string, std::vector<double>> metric_values(const io::Json& metrics
   return out;
 }
 
-AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
-                          const std::function<void(const AblateProgress&)>& progress,
-                          std::shared_ptr<dist::Group> group_ptr) {
+std::vector<AblateCell> resolve_cells(const AblateConfig& config, std::vector<GenerateConfig>* generate,
+                                      std::vector<EvalConfig>* eval) {
+  AblateConfig cfg = config;
   validate_all(cfg);
-  auto group = group_ptr ? group_ptr : dist::Group::single();
-  AblateResult r;
-  r.cells = expand_cells(cfg);
-  std::vector<GridAxis> axes;
-  for (const auto& g : cfg.grid) axes.push_back(parse_axis(g));
-  // Every cell is resolved and checked before any runs.
-  const bool eval_kind = cfg.kind == "eval";
+  std::vector<AblateCell> cells = expand_cells(cfg);
   std::vector<GenerateConfig> gen_cfgs;
   std::vector<EvalConfig> eval_cfgs;
-  for (const auto& c : r.cells) {
-    if (eval_kind) {
+  for (const auto& c : cells) {
+    if (cfg.kind == "eval") {
       eval_cfgs.push_back(resolve<EvalConfig>(cfg, c, eval_files));
       const auto& methods = eval_cfgs.back().protocol.methods;
       LF_CHECK(std::find(methods.begin(), methods.end(), cfg.method) != methods.end(),
@@ -301,6 +295,23 @@ AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
       gen_cfgs.push_back(resolve<GenerateConfig>(cfg, c, generate_files));
     }
   }
+  if (generate) *generate = std::move(gen_cfgs);
+  if (eval) *eval = std::move(eval_cfgs);
+  return cells;
+}
+
+AblateResult run_ablation(AblateConfig& cfg, const std::string& out_dir,
+                          const std::function<void(const AblateProgress&)>& progress,
+                          std::shared_ptr<dist::Group> group_ptr) {
+  auto group = group_ptr ? group_ptr : dist::Group::single();
+  AblateResult r;
+  // Every cell is resolved and checked before any runs.
+  const bool eval_kind = cfg.kind == "eval";
+  std::vector<GenerateConfig> gen_cfgs;
+  std::vector<EvalConfig> eval_cfgs;
+  r.cells = resolve_cells(cfg, &gen_cfgs, &eval_cfgs);
+  std::vector<GridAxis> axes;
+  for (const auto& g : cfg.grid) axes.push_back(parse_axis(g));
   const std::vector<int64_t> seeds = eval_kind ? std::vector<int64_t>{} : cfg.seeds;
 
   const fs::path out(out_dir), cells_dir = out / "cells";

@@ -29,6 +29,9 @@ class Group;
 
 namespace lf::experiment {
 
+struct GenerateConfig;
+struct EvalConfig;
+
 struct AblateConfig : Config {
   std::string kind = "generate";    ///< "generate" (base = lf generate config) | "eval" (base = lf eval config)
   std::string method = "guided";    ///< kind eval: the evaluated method whose values fill the table
@@ -77,6 +80,13 @@ struct AblateResult {
   std::vector<std::string> plots;  ///< PNG files written (empty without OpenCV)
   int64_t reused = 0;
 };
+
+/// Every cell with its resolved config, checked as run_ablation checks them before it runs anything:
+/// the base and every override apply (unknown keys and bad values are errors), the files a cell
+/// reads exist, kind eval's `method` is one of the protocol's. Nothing is run or written; lf::Error
+/// names the first bad cell. `generate` / `eval` (optional) get the resolved configs of the kind.
+std::vector<AblateCell> resolve_cells(const AblateConfig& cfg, std::vector<GenerateConfig>* generate = nullptr,
+                                      std::vector<EvalConfig>* eval = nullptr);
 
 /// Validates every cell's resolved config first (nothing is run or written when one is bad),
 /// then runs the missing cells and writes the tables and plots into `out_dir`.

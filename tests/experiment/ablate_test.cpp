@@ -4,12 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 
 #include "lf/core/error.h"
 #include "lf/experiment/ablate.h"
+#include "lf/experiment/evaluate.h"
+#include "lf/experiment/generate.h"
 #include "lf/experiment/tables.h"
 #include "lf/io/json.h"
+#include "lf/io/yaml_config.h"
+#include "tests/support/testing.h"
 
 namespace lf::experiment {
 namespace {
@@ -61,6 +67,96 @@ TEST(Ablate, MalformedEntriesAreClearErrors) {
   EXPECT_THROW(c.validate(), Error);
   AblateConfig nobase;
   EXPECT_THROW(nobase.validate(), Error);
+}
+
+/// Runs in the repository root (the shipped configs name their files relative to it) and goes back.
+class InSourceRoot {
+ public:
+  InSourceRoot() : old_(std::filesystem::current_path()) { std::filesystem::current_path(lf::test::source_path("")); }
+  ~InSourceRoot() { std::filesystem::current_path(old_); }
+
+ private:
+  std::filesystem::path old_;
+};
+
+bool made_by_the_user(const std::string& path) {
+  for (const char* dir : {"out/", "weights/", "data/"})
+    if (path.rfind(dir, 0) == 0) return true;
+  return false;
+}
+
+/// What a user converts or downloads first (out/intergen-tiny.pt, weights/intergen.pt,
+/// weights/interclip.pt, the processed InterHuman folder data/interhuman_processed: docs/building.md,
+/// docs/evaluation.md) is stood in for by the built-in archive and by configs/, appended to the common
+/// overrides: resolving checks only that a cell's files exist.
+void add_stand_ins(AblateConfig& cfg) {
+  const std::string stand_in = "models/lf-mocap.pt";
+  if (cfg.kind == "eval") {
+    EvalConfig base;
+    io::load_config(cfg.base, base);
+    if (made_by_the_user(base.generate.assets.checkpoint)) cfg.set.push_back("generate.assets.checkpoint=" + stand_in);
+    if (made_by_the_user(base.evaluator_checkpoint)) cfg.set.push_back("evaluator_checkpoint=" + stand_in);
+    if (made_by_the_user(base.data.data_root)) cfg.set.push_back("data.data_root=configs");
+    return;
+  }
+  GenerateConfig base;
+  io::load_config(cfg.base, base);
+  io::apply_overrides(base, cfg.set);
+  if (made_by_the_user(base.assets.checkpoint)) cfg.set.push_back("assets.checkpoint=" + stand_in);
+}
+
+// Every table of docs/guidance.md and docs/training.md names its configs/ablate file; a key renamed
+// since, a trajectory moved or a variant misspelt would only show when that cell came to run. Each
+// shipped ablation resolves every cell here exactly as `lf ablate` does before it starts.
+TEST(Ablate, EveryShippedAblationResolvesEveryCell) {
+  InSourceRoot here;
+  int64_t files = 0, cells = 0;
+  for (const auto& e : std::filesystem::directory_iterator("configs/ablate")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    AblateConfig cfg;
+    io::load_config(e.path().string(), cfg);
+    add_stand_ins(cfg);
+    std::vector<GenerateConfig> gen;
+    std::vector<EvalConfig> eval;
+    std::vector<AblateCell> c;
+    EXPECT_NO_THROW(c = resolve_cells(cfg, &gen, &eval));
+    EXPECT_EQ(static_cast<size_t>(c.size()), cfg.kind == "eval" ? eval.size() : gen.size());
+    EXPECT_GT(c.size(), 1u);  // an ablation compares at least two cells
+    cells += static_cast<int64_t>(c.size());
+    ++files;
+  }
+  EXPECT_GE(files, 28);
+  EXPECT_GT(cells, 100);
+}
+
+TEST(Ablate, ResolvingNamesTheCellWhoseOverrideIsBad) {
+  InSourceRoot here;
+  AblateConfig cfg;
+  io::load_config("configs/ablate/walk_guidance_cfg.yaml", cfg);
+  std::vector<GenerateConfig> gen;
+  ASSERT_EQ(resolve_cells(cfg, &gen).size(), 24u);  // 6 variants x 4 paths
+  EXPECT_DOUBLE_EQ(gen[8].diffusion.cfg_weight, 5.0);   // "no guidance, CFG 5", the S-curve
+  EXPECT_FALSE(gen[8].guidance.pace.enabled);
+  EXPECT_DOUBLE_EQ(gen[20].diffusion.cfg_weight, 6.0);  // "guided, CFG 6", the S-curve
+  EXPECT_TRUE(gen[20].guidance.pace.enabled);
+  EXPECT_EQ(gen[21].trajectory, (std::vector<std::string>{"configs/trajectories/walk/figure_eight.csv"}));
+  auto expect_error = [&](const AblateConfig& bad, const std::string& part) {
+    try {
+      resolve_cells(bad);
+      ADD_FAILURE() << "no error, expected one naming " << part;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  AblateConfig typo = cfg;
+  typo.variants[3] = "guided, CFG 5: diffusion.cfg_wieght=5";
+  expect_error(typo, "ablation cell c12 (guided, CFG 5, trajectory=[configs/trajectories/walk/s_curve.csv])");
+  expect_error(typo, "cfg_wieght");
+  AblateConfig moved = cfg;
+  moved.grid = {"trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/nowhere.csv]"};
+  expect_error(moved, "configs/trajectories/walk/nowhere.csv: no such file");
+  expect_error(moved, "ablation cell c01");
 }
 
 TEST(Ablate, MetricValuesPerSampleAndPersonMeans) {
