@@ -13,7 +13,8 @@ namespace lf::cli {
 
 int cmd_ablate(int argc, char** argv) {
   auto flags = common_flags(true);
-  flags.insert(flags.begin(), {{"out", "output folder (default out/ablate/<config name>)"}});
+  flags.insert(flags.begin(), {{"out", "output folder (default out/ablate/<config name>)"},
+                               {"check", "resolve every cell (its overrides, the files it reads) and list them; run nothing", false}});
   Args a = parse(argc, argv, 2, "ablate", flags);
   experiment::AblateConfig cfg;
   if (a.help) {
@@ -29,6 +30,13 @@ int cmd_ablate(int argc, char** argv) {
   LF_CHECK(!a.config.empty(), "lf ablate: --config FILE is required (see configs/ablate/)");
   io::load_config(a.config, cfg);
   io::apply_overrides(cfg, a.sets);
+  if (a.has("check")) {  // what run_ablation checks before it runs a cell, and nothing else
+    const auto cells = experiment::resolve_cells(cfg);
+    for (const auto& c : cells) std::printf("%s  %s\n", c.id.c_str(), c.label.c_str());
+    std::printf("lf ablate: %zu cells x %zu seeds resolve (%s); nothing was run\n", cells.size(),
+                cfg.kind == "eval" ? size_t{1} : cfg.seeds.size(), a.config.c_str());
+    return kExitOk;
+  }
   std::string stem = a.config.substr(a.config.find_last_of('/') + 1);
   stem = stem.substr(0, stem.find_last_of('.'));
   const std::string out = a.get("out", "out/ablate/" + stem);

@@ -253,6 +253,16 @@ TEST(Cli, AblateRunsEveryCellResumesAndRejectsAnotherGrid) {
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("ablation cell c01 (guidance.pace.mode=sideways)"), std::string::npos) << bad.out;
   EXPECT_FALSE(fs::exists(tmp.file("never")));
+  // --check resolves and lists the cells the same way and runs none: no folder, no cell, exit 0.
+  write_cfg("[4, 5]");
+  RunResult check = run("ablate --config " + cfg + " --out " + tmp.file("checked") + " --check");
+  EXPECT_EQ(check.code, 0) << check.out;
+  EXPECT_NE(check.out.find("c00  off\nc01  on\n"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("2 cells x 2 seeds resolve"), std::string::npos) << check.out;
+  EXPECT_FALSE(fs::exists(tmp.file("checked")));
+  RunResult bad_check = run("ablate --config " + tmp.file("bad.yaml") + " --check");
+  EXPECT_EQ(bad_check.code, 2) << bad_check.out;
+  EXPECT_NE(bad_check.out.find("ablation cell c01 (guidance.pace.mode=sideways)"), std::string::npos) << bad_check.out;
 }
 
 TEST(Cli, AblateStopsCleanlyOnSigtermAndTheRerunResumes) {
