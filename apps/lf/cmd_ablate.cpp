@@ -1,5 +1,7 @@
 // lf ablate — a grid of lf generate variations (lf/experiment/ablate.h): one line per cell,
 // then where the tables and plots went.
+#include <fmt/format.h>
+
 #include <cstdio>
 
 #include "apps/lf/cli.h"
@@ -33,8 +35,8 @@ int cmd_ablate(int argc, char** argv) {
   if (a.has("check")) {  // what run_ablation checks before it runs a cell, and nothing else
     const auto cells = experiment::resolve_cells(cfg);
     for (const auto& c : cells) std::printf("%s  %s\n", c.id.c_str(), c.label.c_str());
-    std::printf("lf ablate: %zu cells x %zu seeds resolve (%s); nothing was run\n", cells.size(),
-                cfg.kind == "eval" ? size_t{1} : cfg.seeds.size(), a.config.c_str());
+    const std::string runs = cfg.kind == "eval" ? "" : fmt::format(" x {} seeds", cfg.seeds.size());
+    std::printf("lf ablate: %zu cells%s resolve (%s); nothing was run\n", cells.size(), runs.c_str(), a.config.c_str());
     return kExitOk;
   }
   std::string stem = a.config.substr(a.config.find_last_of('/') + 1);

@@ -5,7 +5,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 
 #include "lf/core/error.h"
@@ -121,7 +120,7 @@ TEST(Ablate, EveryShippedAblationResolvesEveryCell) {
     std::vector<EvalConfig> eval;
     std::vector<AblateCell> c;
     EXPECT_NO_THROW(c = resolve_cells(cfg, &gen, &eval));
-    EXPECT_EQ(static_cast<size_t>(c.size()), cfg.kind == "eval" ? eval.size() : gen.size());
+    EXPECT_EQ(c.size(), cfg.kind == "eval" ? eval.size() : gen.size());
     EXPECT_GT(c.size(), 1u);  // an ablation compares at least two cells
     cells += static_cast<int64_t>(c.size());
     ++files;
