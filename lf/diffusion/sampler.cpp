@@ -100,6 +100,7 @@ SampleResult sample(const Schedule& respaced, const DenoiseFn& fn, torch::Tensor
     st.alpha_bar_prev = abar_prev[st.k];
     st.x_t = x;
     st.denoise = opt.grad_fn ? &opt.grad_fn : &fn;
+    st.denoise_cond = opt.grad_fn_cond ? &opt.grad_fn_cond : st.denoise;
     for (StepHook* h : opt.hooks) h->before_model(st);
     LF_CHECK(st.x_t.sizes() == x_T.sizes(), "sampler: a hook changed x_t's shape to {} (expected {})",
              detail::shape_str(st.x_t.sizes().vec()), detail::shape_str(x_T.sizes().vec()));

@@ -32,6 +32,9 @@ struct StepState {
   /// A differentiable denoiser for hooks that steer x_t through the network (SampleOptions.grad_fn,
   /// else the loop's own); called with x_t and a (B,) int64 t on x_t's device. Not owned.
   const std::function<torch::Tensor(const torch::Tensor&, const torch::Tensor&)>* denoise = nullptr;
+  /// The conditional branch alone (SampleOptions.grad_fn_cond, else `denoise`): half the work of a
+  /// differentiated CFG pair, for hooks that accept its gradient in place of the combination's. Not owned.
+  const std::function<torch::Tensor(const torch::Tensor&, const torch::Tensor&)>* denoise_cond = nullptr;
 };
 
 /// Guidance plugs in here. Both callbacks run for every model call, in hook order.
@@ -59,6 +62,7 @@ struct SampleOptions {
   std::vector<StepHook*> hooks;  ///< not owned; called in order
   std::function<bool(const StepState&)> on_step;  ///< after each step; return false to stop
   DenoiseFn grad_fn;             ///< StepState::denoise: the loop's fn without what blocks autograd (CUDA graphs)
+  DenoiseFn grad_fn_cond;        ///< StepState::denoise_cond: grad_fn's conditional branch only (no CFG doubling)
 };
 
 struct SampleResult {

@@ -240,6 +240,10 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
       gc.adapter.enabled = false;
       r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
     }
+    if (gc.adapter.enabled && gc.adapter.steer_weight > 0 && !targets.empty() &&
+        (!gc.pace.enabled || gc.pace.steer_iters == 0))
+      r.notes.push_back("guidance.adapter.steer_weight ignored: the Pace Controller does not steer x_t "
+                        "(guidance.pace.enabled false or guidance.pace.steer_iters 0)");
     chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, *norm_, sched.timestep_map,
                                                       cfg_.diffusion.diffusion_steps, seed + 1, constraints);
     opt.hooks.push_back(chain.get());

@@ -165,6 +165,7 @@ diffusion::SampleResult InterGenPipeline::sample(const torch::Tensor& cond, cons
   opt.method = base.method;
   opt.eta = base.eta;
   if (!opt.grad_fn) opt.grad_fn = cfg_denoiser(cond, dcfg.cfg_weight, /*graph=*/false);  // hooks' autograd path
+  if (!opt.grad_fn_cond && dcfg.cfg_weight != 1.0) opt.grad_fn_cond = cfg_denoiser(cond, 1.0, /*graph=*/false);
   return diffusion::sample(schedule, cfg_denoiser(cond, dcfg.cfg_weight), x_T.to(device_), opt, gen);
 }
 

@@ -16,6 +16,7 @@
 #include "lf/guidance/pace_controller.h"
 #include "lf/motion/features.h"
 #include "lf/motion/temporal.h"
+#include "lf/motion/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
@@ -114,13 +115,27 @@ torch::Tensor Adapter::loss(const torch::Tensor& ja, const torch::Tensor& jb, co
   return adapter_loss(cfg_, ja, jb, frames, caps);  // ja, jb (B, T, 22, 3); frames (B, T) bool
 }
 
-std::pair<torch::Tensor, torch::Tensor> Adapter::pair_joints(const torch::Tensor& x0) const {
+std::pair<torch::Tensor, torch::Tensor> Adapter::pair_joints_grad(const torch::Tensor& x0) const {
   LF_CHECK(x0.dim() == 3 && x0.size(2) == 2 * kFeatDim, "adapter: x0 must be (B, T, 524), got {}", lf::detail::shape_str(x0.sizes().vec()));
   to_device(x0.device(), x0.scalar_type());
   const auto& norm = *norm_d_;
-  auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim))).detach();  // (B, T, 22, 3)
-  auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim))).detach();
+  auto ja = lf::motion::positions(norm.denormalize(x0.narrow(-1, leader_ * kFeatDim, kFeatDim)));  // (B, T, 22, 3)
+  auto jb = lf::motion::positions(norm.denormalize(x0.narrow(-1, follower_ * kFeatDim, kFeatDim)));
   return {ja, jb};
+}
+
+std::pair<torch::Tensor, torch::Tensor> Adapter::pair_joints(const torch::Tensor& x0) const {
+  auto [ja, jb] = pair_joints_grad(x0);
+  return {ja.detach(), jb.detach()};
+}
+
+torch::Tensor Adapter::steer_loss(const torch::Tensor& x0) const {
+  auto [ja, jb] = pair_joints_grad(x0);                                                  // (B, T, 22, 3)
+  auto gaps = motion::capsule_gaps(ja, jb, *caps_d_);                                    // (B, T, 21, 21)
+  auto cap = (cfg_.capsule_margin - gaps).clamp_min(0).pow(2).sum({1, 2, 3});            // (B,)
+  auto d = motion::vec3::safe_norm(ja - jb);                                             // (B, T, 22)
+  auto joint = (cfg_.delta - d).clamp_min(0).pow(2).sum({1, 2});                          // (B,)
+  return cap + joint;
 }
 
 torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {
@@ -172,6 +187,7 @@ std::pair<torch::Tensor, torch::Tensor> Adapter::finish(const torch::Tensor& x0,
 }
 
 void Adapter::after_model(lf::diffusion::StepState& s) {
+  if (!cfg_.edit) return;
   if (std::find(steps_.begin(), steps_.end(), s.k) == steps_.end()) return;
   const bool edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
   StepStats st;

@@ -46,6 +46,11 @@ class Adapter : public lf::diffusion::StepHook {
   /// the follower's velocity channels follow the offset (else only its positions move).
   torch::Tensor adapt(const torch::Tensor& x0, AdapterResult* result = nullptr, bool edit_velocity = true) const;
 
+  /// The follower's collision loss for steering (AdapterConfig::steer_weight): per sample, the capsule
+  /// hinge (capsule_margin) and the same-joint hinge (delta) against the leader, summed over frames.
+  /// x0 (B, T, 524) normalised -> (B,), differentiable in x0 (both persons).
+  torch::Tensor steer_loss(const torch::Tensor& x0) const;
+
   /// Captures / replays / failure of the CUDA graph its optimisation ran in (null before a CUDA pass).
   const GraphStatus* graph_status() const { return graph_status_.get(); }
   const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k where it runs
@@ -64,6 +69,8 @@ class Adapter : public lf::diffusion::StepHook {
   /// Checks x0 (B, T, 524), moves the normaliser and capsules to its device and returns the
   /// leader's and the follower's joints (B, T, 22, 3) in metres.
   std::pair<torch::Tensor, torch::Tensor> pair_joints(const torch::Tensor& x0) const;
+  /// pair_joints without the detach: (B, T, 22, 3) each, differentiable in x0.
+  std::pair<torch::Tensor, torch::Tensor> pair_joints_grad(const torch::Tensor& x0) const;
   /// The pass after the collision test: optimisation, edit, do-no-harm check; ja, jb (B, T, 22, 3),
   /// pen of (ja, jb). Reads nothing back: returns {x0 edited (B, T, 524), summary (4) float64 on the
   /// device: colliding frames before, after, loss before, after}. A sample without a collision is

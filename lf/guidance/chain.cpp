@@ -54,6 +54,11 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
              cfg.pace.leader);
     adapter_ = std::make_unique<Adapter>(cfg.adapter, leaders.front(), normalizer, timestep_map, diffusion_steps);
     terms_.push_back(adapter_.get());
+    if (pace_ && cfg.adapter.steer_weight > 0) {  // the follower steered in the Pace Controller's passes
+      const Adapter* a = adapter_.get();
+      const double w = cfg.adapter.steer_weight;
+      pace_->add_steer_loss([a, w](const torch::Tensor& x0) { return w * a->steer_loss(x0); });
+    }
   }
 }
 

@@ -114,6 +114,11 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"fraction of the root loss a steering step removes to first order (a Polyak step per sample)", lf::Range{0, 1}});
   v.field("steer_max_step", steer_max_step,
           {"cap of a steering step: RMS change per x_t entry in normalised units (0 = no cap)", lf::Range{0, 100}});
+  v.field("steer_branch", steer_branch,
+          {"the gradient of a steering step: through the classifier-free-guidance \"cfg\" combination the sampler uses, "
+           "or through the conditional branch alone, \"cond\" (half the work; its direction, not its scale, is used)",
+           {},
+           {"cfg", "cond"}});
   v.field("cuda_graph", cuda_graph,
           {"CUDA: replay each step's x0 edit (offset, skeleton and floor terms, error sums) from one captured graph "
            "(same numbers, one launch instead of a few hundred)"});
@@ -127,6 +132,7 @@ void PaceControllerConfig::validate() const {
   LF_CHECK(steer_num_steps >= 0 && steer_iters >= 0 && steer_rate >= 0 && steer_rate <= 1 && steer_max_step >= 0,
            "pace: steer_num_steps ({}), steer_iters ({}) and steer_max_step ({}) must be >= 0 and steer_rate ({}) in "
            "[0, 1]", steer_num_steps, steer_iters, steer_max_step, steer_rate);
+  check_choice("pace.steer_branch", steer_branch, {"cfg", "cond"});
   check_choice("pace.mode", mode, {"root", "rigid"});
   check_choice("pace.optimizer", optimizer, {"adam", "sgd"});
   check_choice("pace.opt_steps", opt_steps, {"all", "window"});
@@ -170,10 +176,19 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
           {"read once per run whether the pair collides (on CUDA one device synchronisation) and skip the optimiser when "
            "nothing does; false: no host read inside the step loop, the optimiser runs regardless (a clear pair is left "
            "as it is, the same numbers)"});
+  v.field("edit", edit,
+          {"edit the follower's x0 at num_steps steps of window (the paper's adapter); false: the follower is moved only "
+           "by steering (steer_weight)"});
+  v.field("steer_weight", steer_weight,
+          {"weight of the follower's capsule and joint hinges against the leader in the Pace Controller's steering loss: "
+           "where x_t is steered (pace.steer_iters > 0) the network also moves the follower out of the leader, with "
+           "its own steps and in the same gradient pass (0 = off)",
+           lf::Range{0, 1000}});
   v.group("capsules", capsules, "body capsules of the collision test");
 }
 
 void AdapterConfig::validate() const {
+  LF_CHECK(steer_weight >= 0, "adapter: steer_weight ({}) must be >= 0", steer_weight);
   check_choice("adapter.window_unit", window_unit, {"fraction", "step"});
   check_window("adapter", window, window_unit);
   check_choice("adapter.frames", frames, {"colliding", "all"});

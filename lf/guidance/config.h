@@ -51,6 +51,7 @@ struct PaceControllerConfig : lf::Config {
   int64_t steer_iters = 0;                 ///< gradient steps on x_t through the network per steered step (0 = off)
   double steer_rate = 1.0;                 ///< fraction of the root loss each step removes to first order (Polyak step)
   double steer_max_step = 0.05;            ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
+  std::string steer_branch = "cfg";        ///< gradient through the "cfg" combination, or the "cond" branch alone (half the work)
   bool cuda_graph = true;                  ///< CUDA: each step's x0 edit replays one captured graph (pace_edit.h)
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
@@ -75,6 +76,8 @@ struct AdapterConfig : lf::Config {
   bool carry_edit = true;                  ///< as pace.carry_edit, for the follower's edit
   bool cuda_graph = true;                  ///< CUDA: the optimiser loop replays one captured graph
   bool skip_clear = true;                  ///< read whether anything collides (one host read per run) and skip a clear pass
+  bool edit = true;                        ///< edit the follower's x0 at num_steps steps of window (false: steering only)
+  double steer_weight = 0;                 ///< weight of the follower's hinges in the Pace Controller's steering loss (0 = off)
   motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;

@@ -128,12 +128,17 @@ void PaceController::before_model(lf::diffusion::StepState& s) {
 }
 
 void PaceController::steer(lf::diffusion::StepState& s) {
-  LF_CHECK(s.denoise != nullptr && static_cast<bool>(*s.denoise),
+  const auto* denoise = cfg_.steer_branch == "cond" && s.denoise_cond != nullptr ? s.denoise_cond : s.denoise;
+  LF_CHECK(denoise != nullptr && static_cast<bool>(*denoise),
            "pace.steer_iters: the sampler gave the hook no differentiable denoiser (StepState::denoise)");
   to_device(s.x_t.device());
   auto t = torch::full({s.x_t.size(0)}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));
-  auto loss = [this](const torch::Tensor& x0) { return root_loss(x0); };
-  auto r = steer_through_network(*s.denoise, s.x_t, t, loss, cfg_.steer_rate, cfg_.steer_iters, cfg_.steer_max_step);
+  auto loss = [this](const torch::Tensor& x0) {
+    auto l = root_loss(x0);                                                          // (B,)
+    for (const auto& extra : extra_steer_losses_) l = l + extra(x0);
+    return l;
+  };
+  auto r = steer_through_network(*denoise, s.x_t, t, loss, cfg_.steer_rate, cfg_.steer_iters, cfg_.steer_max_step);
   s.x_t = r.x_t.to(s.x_t.scalar_type());
   auto& st = stats_for(s);
   st.steered = true;

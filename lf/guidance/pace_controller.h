@@ -18,6 +18,7 @@
 #include "lf/core/cuda_graph.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/guidance/config.h"
+#include "lf/guidance/steer.h"
 #include "lf/motion/normalizer.h"
 
 namespace lf::guidance {
@@ -64,6 +65,9 @@ class PaceController : public lf::diffusion::StepHook {
     pending_.clear();
   }
   const std::vector<bool>& window() const { return in_window_; }  ///< by respaced k
+  /// Adds a term to the steering loss (root error, m²): x0 (B, T, 524) normalised -> (B,),
+  /// differentiable; taken through the network in the same pass (the adapter's steer_loss).
+  void add_steer_loss(X0Loss loss) { extra_steer_losses_.push_back(std::move(loss)); }
   /// The graph statuses of the CUDA-graphed x0 edits this controller used (pace_edit.h: one graph
   /// per flag combination, shared process-wide); empty off CUDA or with cuda_graph off.
   const std::vector<std::shared_ptr<GraphStatus>>& graph_statuses() const { return graph_statuses_; }
@@ -92,6 +96,7 @@ class PaceController : public lf::diffusion::StepHook {
   std::vector<bool> in_window_;
   std::vector<bool> in_steer_;   ///< by respaced k: steer_window
   std::vector<int64_t> leaders_;
+  std::vector<X0Loss> extra_steer_losses_;  ///< add_steer_loss's terms
   bool rigid_ = true;
   torch::Generator gen_;
   torch::Tensor last_x0_;  ///< (B, T, 524) normalised x0 of the previous step (rigid noised reference)

@@ -1,7 +1,8 @@
 // Tests of the Kinematic Synchronization Adapter (lf/guidance/adapter.h) on an overlapping
 // real-mocap pair: the separation, the leader left bit for bit, the hook's active steps and carried
-// edit, a batch optimised at once, do no harm; the step loop with and without its skip of a clear
-// pass (skip_clear) giving adapt()'s numbers; the CUDA graph against eager.
+// edit, a batch optimised at once, do no harm; the steering loss (its value and gradient); the step
+// loop with and without its skip of a clear pass (skip_clear) giving adapt()'s numbers; the CUDA
+// graph against eager.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
@@ -14,6 +15,7 @@
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/guidance/adapter.h"
+#include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/io/npy.h"
 #include "lf/motion/capsule.h"
@@ -114,6 +116,38 @@ TEST(AdapterTest, SeparatesAnOverlappingPairAndLeavesTheLeader) {
       EXPECT_TRUE(torch::equal(ow, x0)) << "lr " << lr;
     }
   }
+}
+
+TEST(AdapterTest, TheSteeringLossIsBothHingesPerSampleAndItsGradientIsExact) {
+  // steer_loss (AdapterConfig::steer_weight's term): per sample, the capsule hinge plus the
+  // same-joint hinge of ksa_losses.h; 0 for the clear pair; finite differences agree with autograd.
+  auto norm = golden_normalizer();
+  auto [hit, far] = hit_and_far_pairs(norm);
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  AdapterConfig cfg;
+  Adapter a(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps);
+  auto l = a.steer_loss(torch::cat({hit, far}, 0));                                   // (2,)
+  ASSERT_EQ(l.sizes(), (std::vector<int64_t>{2}));
+  auto ja = lf::motion::positions(norm.denormalize(hit[0].narrow(-1, 0, kFeatDim)));     // (T, 22, 3)
+  auto jb = lf::motion::positions(norm.denormalize(hit[0].narrow(-1, kFeatDim, kFeatDim)));
+  const double want = (capsule_hinge_loss(ja, jb, cfg.capsules, cfg.capsule_margin) +
+                       joint_hinge_loss(ja, jb, cfg.delta)).item<double>();
+  EXPECT_GT(want, 1.0);
+  EXPECT_NEAR(l[0].item<double>(), want, 1e-4 * want);
+  EXPECT_EQ(l[1].item<double>(), 0.0);
+  // Leader 2: the same pair read the other way round gives the same loss.
+  Adapter a2(cfg, 1, norm, sched.timestep_map, dc.diffusion_steps);
+  auto swapped = torch::cat({hit.narrow(-1, kFeatDim, kFeatDim), hit.narrow(-1, 0, kFeatDim)}, -1);
+  EXPECT_NEAR(a2.steer_loss(swapped)[0].item<double>(), want, 1e-4 * want);
+  // The gradient in x0 (both persons), float64, on a few frames; the follower jittered so that no
+  // bone is parallel to the leader's copy of it (the closest points of parallel segments are not unique).
+  torch::manual_seed(3);
+  auto x = hit.narrow(1, 0, 3).to(torch::kFloat64).clone();                              // (1, 3, 524)
+  x.narrow(-1, kFeatDim, kFeatDim).add_(0.05 * torch::randn({1, 3, kFeatDim}, torch::kFloat64));
+  auto f = [&](const torch::Tensor& y) { return a.steer_loss(y).sum(); };
+  ASSERT_GT(f(x).item<double>(), 0.1);                                                   // the hinges act
+  EXPECT_LT(lf::test::gradcheck_error(f, x), 1e-5);
 }
 
 TEST(AdapterTest, TheStepLoopSkipsAClearPassAndGivesTheSameNumbersEitherWay) {

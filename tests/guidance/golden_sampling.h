@@ -50,12 +50,17 @@ class GoldenSampling : public ::testing::Test {
       auto out = (*net)->denoise(torch::cat({x, x}, 0), torch::cat({t, t}, 0), c2);  // (2, T, 524)
       return diffusion::cfg_combine(out, kGoldenCfgWeight);                          // (1, T, 524)
     };
+    cond_fn_ = [net, cond](const torch::Tensor& x, const torch::Tensor& t) {
+      return (*net)->denoise(x, t, cond);                                            // (1, T, 524)
+    };
     x_T_ = lf::randn({1, kGoldenFrames, 2 * lf::motion::kFeatDim}, gen);            // (1, T, 524)
   }
 
-  torch::Tensor run(std::vector<diffusion::StepHook*> hooks) {
+  /// grad_fn_cond: the sampler's SampleOptions.grad_fn_cond (none: hooks get the CFG fn for both).
+  torch::Tensor run(std::vector<diffusion::StepHook*> hooks, diffusion::DenoiseFn grad_fn_cond = {}) {
     auto opt = diffusion::sample_options(dcfg_);
     opt.hooks = std::move(hooks);
+    opt.grad_fn_cond = std::move(grad_fn_cond);
     return diffusion::sample(sched_, fn_, x_T_, opt, nullptr).x0;                    // (1, T, 524)
   }
   double avg_err(const torch::Tensor& x0, const Trajectory& tr, int64_t person = 0) {
@@ -68,6 +73,7 @@ class GoldenSampling : public ::testing::Test {
   lf::motion::Normalizer norm_;
   diffusion::Schedule sched_;
   diffusion::DenoiseFn fn_;
+  diffusion::DenoiseFn cond_fn_;  ///< the conditional branch of fn_ alone
   torch::Tensor x_T_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "lf/core/error.h"
@@ -68,7 +69,9 @@ class SteerGolden : public test::GoldenSampling {
  protected:
   /// The final x0 and the chain's stats with steering only: the x0 optimisation is off, so the
   /// returned x0 is the network's own prediction.
-  std::pair<torch::Tensor, std::vector<StepStats>> steered_run(int64_t steer_iters, const Trajectory& tr) {
+  std::pair<torch::Tensor, std::vector<StepStats>> steered_run(int64_t steer_iters, const Trajectory& tr,
+                                                               const std::string& branch = "cfg",
+                                                               diffusion::DenoiseFn grad_fn_cond = {}) {
     GuidanceConfig g;
     g.adapter.enabled = false;
     g.pace.opt_iters = 0;
@@ -78,8 +81,9 @@ class SteerGolden : public test::GoldenSampling {
     g.pace.steer_iters = steer_iters;
     g.pace.steer_rate = 0.8;
     g.pace.steer_max_step = 0;
+    g.pace.steer_branch = branch;
     GuidanceChain chain(g, {tr}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps, kSeed);
-    auto x0 = run({&chain});                                                         // (1, T, 524)
+    auto x0 = run({&chain}, std::move(grad_fn_cond));                                // (1, T, 524)
     return {x0, chain.stats()};
   }
 };
@@ -104,6 +108,31 @@ TEST_F(SteerGolden, TheNetworksOwnX0MeetsThePathWhenSteered) {
     EXPECT_LT(after, 0.5 * before);
     for (const auto& s : st0) EXPECT_FALSE(s.steered);
   }
+}
+
+TEST_F(SteerGolden, TheConditionalBranchAloneSteersToo) {
+  // steer_branch "cond": every gradient goes through the sampler's grad_fn_cond (the conditional
+  // branch, half the CFG pair's work) and none through the CFG pair; the network's x0 meets the path
+  // better than unsteered, though on these random weights far less than through the CFG pair (5.73
+  // -> 4.89 m against 2.39 m: the combination's Jacobian is not the branch's). "cfg" never calls it.
+  const auto tr = circle(1.0, kFrames);
+  int64_t cond_calls = 0;
+  diffusion::DenoiseFn counted = [&](const torch::Tensor& x, const torch::Tensor& t) {
+    ++cond_calls;
+    return cond_fn_(x, t);
+  };
+  auto [plain, st0] = steered_run(0, tr);
+  auto [steered, st] = steered_run(2, tr, "cond", counted);
+  EXPECT_EQ(cond_calls, 2 * 50);                              // 2 iterations x 50 steered steps
+  const double off = avg_err(plain, tr), on = avg_err(steered, tr);
+  std::printf("[steer] avg_err unsteered %.4f m  steered through the cond branch %.4f m\n", off, on);
+  EXPECT_LT(on, 0.9 * off);
+  cond_calls = 0;
+  steered_run(1, tr, "cfg", counted);
+  EXPECT_EQ(cond_calls, 0);
+  GuidanceConfig g;
+  g.pace.steer_branch = "uncond";
+  EXPECT_THROW(g.pace.validate(), lf::Error);
 }
 
 TEST_F(SteerGolden, SpreadStepsAndAMissingDenoiserAreHandled) {
