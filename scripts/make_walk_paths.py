@@ -5,8 +5,11 @@ origin heading +Z). Each path also comes shifted 1.2 m to +X (person 1's left), 
 who starts beside person 1. `--long` writes only the 60 s take's path instead: loop_60s.csv, 1800
 frames at 1.0 m/s around a 4 m radius circle (2.4 laps; docs/guidance.md "Long takes"). `--slow`
 writes only slow/<name>_<v>.csv: the four evaluation paths as written (read back from their CSVs)
-scaled to 0.6 and 1.0 m/s (docs/guidance.md "Is it the pace?").
-Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow]"""
+scaled to 0.6 and 1.0 m/s (docs/guidance.md "Is it the pace?"). `--gentle` writes only
+gentle/<name>.csv (and <name>_left.csv): four 5 m paths at 1.0 m/s whose turns a walker takes at that
+pace (lateral acceleration at most 1.0 m/s^2, against 2.4-4.1 for the tight curves scaled to 1.0 m/s;
+docs/guidance.md "Paths a walker can follow").
+Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow | --gentle]"""
 import sys
 import os
 import numpy as np
@@ -30,6 +33,21 @@ def curve(name):
         z = 5.0 * t
         x = 0.6 * (2 / np.pi) * np.arcsin(np.sin(4 * np.pi * t))
         x = np.convolve(np.pad(x, 100, mode="edge"), np.ones(201) / 201, mode="valid")
+    elif name == "arc":       # 5 m of a circle of radius 2.5 m (115 degrees), turning to +X
+        th = (5.0 / 2.5) * t
+        x, z = 2.5 - 2.5 * np.cos(th), 2.5 * np.sin(th)
+    elif name == "wide_s":    # 5 m forward, 0.5 m to each side (smallest radius 1.27 m)
+        z, x = 5.0 * t, 0.5 * np.sin(2 * np.pi * t)
+    elif name == "corner":    # 2 m ahead, a quarter turn of radius 1 m to +X, 1.43 m on
+        s = 5.0 * t
+        a, b = 2.0, 2.0 + np.pi / 2  # the turn's start and end (arc length)
+        th = np.clip(s - a, 0, b - a)  # radius 1: the angle turned is the arc length
+        z = np.minimum(s, a) + np.sin(th)
+        x = 1.0 - np.cos(th) + np.maximum(s - b, 0)
+    elif name == "lane_change":  # 5 m forward, 1 m to +X over the middle 3 m (a smooth step)
+        z = 5.0 * t
+        u = np.clip((z - 1.0) / 3.0, 0, 1)
+        x = 1.0 * (u - np.sin(2 * np.pi * u) / (2 * np.pi))
     elif name == "line":      # straight, 5 m
         z, x = 5.0 * t, 0.0 * t
     else:
@@ -49,6 +67,22 @@ def long_loop(frames=1800, speed=1.0, radius=4.0):
     return np.stack([radius - radius * np.cos(th), radius * np.sin(th)], 1)
 
 
+def write_paths(names, sub="", flag=""):
+    """Each curve at constant speed into OUT/sub/<name>.csv, and shifted 1.2 m to +X for leader 2."""
+    os.makedirs(os.path.join(OUT, sub), exist_ok=True)
+    for name in names:
+        pts, length = constant_speed(curve(name))
+        for suffix, dx in [("", 0.0), ("_left", LEFT)]:
+            path = os.path.join(OUT, sub, f"{name}{suffix}.csv")
+            with open(path, "w") as f:
+                f.write(f"# {name}: {length:.2f} m in {FRAMES} frames ({length / FRAMES * FPS:.2f} m/s); "
+                        f"made by scripts/make_walk_paths.py{flag}{', shifted %.1f m to +X (leader 2)' % dx if dx else ''}\n")
+                f.write("x,z\n")
+                for x, z in pts:
+                    f.write(f"{x + dx:.4f},{z:.4f}\n")
+            print(path, f"{length:.2f} m, {length / FRAMES * FPS:.2f} m/s")
+
+
 if __name__ == "__main__" and "--long" in sys.argv:
     pts = long_loop()
     path = os.path.join(OUT, "loop_60s.csv")
@@ -59,6 +93,8 @@ if __name__ == "__main__" and "--long" in sys.argv:
         for x, z in pts:
             f.write(f"{x:.4f},{z:.4f}\n")
     print(path)
+elif __name__ == "__main__" and "--gentle" in sys.argv:
+    write_paths(["arc", "wide_s", "corner", "lane_change"], "gentle", " --gentle")
 elif __name__ == "__main__" and "--slow" in sys.argv:
     os.makedirs(os.path.join(OUT, "slow"), exist_ok=True)
     for name in ["s_curve", "figure_eight", "spiral", "zigzag"]:
@@ -79,15 +115,4 @@ elif __name__ == "__main__" and "--slow" in sys.argv:
                     f.write(f"{x:.4f},{z:.4f}\n")
             print(path)
 elif __name__ == "__main__":
-    os.makedirs(OUT, exist_ok=True)
-    for name in ["s_curve", "figure_eight", "spiral", "zigzag", "line"]:
-        pts, length = constant_speed(curve(name))
-        for suffix, dx in [("", 0.0), ("_left", LEFT)]:
-            path = os.path.join(OUT, f"{name}{suffix}.csv")
-            with open(path, "w") as f:
-                f.write(f"# {name}: {length:.2f} m in {FRAMES} frames ({length / FRAMES * FPS:.2f} m/s); "
-                        f"made by scripts/make_walk_paths.py{', shifted %.1f m to +X (leader 2)' % dx if dx else ''}\n")
-                f.write("x,z\n")
-                for x, z in pts:
-                    f.write(f"{x + dx:.4f},{z:.4f}\n")
-            print(path, f"{length:.2f} m, {length / FRAMES * FPS:.2f} m/s")
+    write_paths(["s_curve", "figure_eight", "spiral", "zigzag", "line"])
