@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # scripts/demo.sh — the README's main command. Installs missing Debian packages, builds lf (reusing
-# build/), then generates "Two people walk together, one leading the other." with the leader
-# (person 1) on a 7.4 m S-curve at walking speed under both guidance modules, renders it, exports
+# build/), then generates configs/generate/builtin.yaml's caption ("one person walks forward
+# energetically ahead and the other follows behind.") with the leader (person 1) steered along a
+# 5.5 m S-curve at 1.1 m/s (configs/trajectories/walk/gentle/wide_s.csv) and the adapter on the
+# follower, renders it, exports
 # it, and (when ../shared is there) checks parity against the reference outputs. Weights: the
 # built-in model models/lf-mocap.pt (trained with lf train on real mocap; it carries its own
 # vocabulary and statistics, so no file from ../shared is needed — models/README.md).
@@ -22,8 +24,10 @@ args=("$@")
 # Default: the built-in model. Pass --config FILE --checkpoint FILE for converted InterGen weights.
 [ ${#args[@]} -eq 0 ] && args=(--config configs/generate/builtin.yaml)
 LF=./build/apps/lf/lf
-$LF generate "${args[@]}" --text "Two people walk together, one leading the other." \
-  --trajectory configs/trajectories/walk/s_curve.csv --leader 1 --out out/demo
+# The built-in model: builtin.yaml's own caption and steered guidance; other weights: the caption below.
+text=(); [ $# -gt 0 ] && text=(--text "Two people walk together, one leading the other.")
+$LF generate "${args[@]}" "${text[@]}" \
+  --trajectory configs/trajectories/walk/gentle/wide_s.csv --leader 1 --out out/demo
 $LF render out/demo
 $LF export out/demo --format bvh,json,npy --out out/demo
 echo "demo: wrote $(ls out/demo | tr '\n' ' ')to out/demo/"

@@ -5,6 +5,11 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
+  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  - guidance.pace.opt_steps=all
+  - guidance.pace.steer_window=[0.5,0]
+  - guidance.pace.steer_iters=0
   - text=two people walk together, one leading the other.
   - length=150
   - guidance.pace.leader=1

@@ -6,6 +6,11 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
+  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  - guidance.pace.opt_steps=all
+  - guidance.pace.steer_window=[0.5,0]
+  - guidance.pace.steer_iters=0
   - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
   - guidance.adapter.iters=30
   - guidance.adapter.lr=0.02

@@ -4,6 +4,11 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
+  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  - guidance.pace.opt_steps=all
+  - guidance.pace.steer_window=[0.5,0]
+  - guidance.pace.steer_iters=0
   # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
   - guidance.pace.turn_weight=1
   - guidance.pace.turn_max_step=0.35

@@ -22,10 +22,25 @@ assets:
 diffusion:
   strategy: ddim50
   cfg_weight: 3.5
-text: two people walk together, one leading the other.
+# A caption in the words of its training set (Bandai-Namco's "walk forward" clips in an
+# "energetic" style): with it this model walks at 0.9-1.2 m/s and lifts its feet; with
+# "two people walk together, one leading the other." it shuffles at 0.4-0.6 m/s, and a leader
+# steered along a walking-speed path slides (docs/guidance.md "Steering the leader's walk").
+text: one person walks forward energetically ahead and the other follows behind.
 length: 150
 # Beyond 150 frames (the clips it was trained on are at most 160): windows of 150, 30 shared.
 long_take:
   window: 150
   overlap: 30
 seed: 0
+# The leader walks the path instead of being carried along it (docs/guidance.md "Steering the
+# leader's walk"): the Pace Controller's x0 edit only inside its window {0.7, 0.3}, then from
+# t/T = 0.3 to the end x_t steered through the network (2 gradient steps per step) so that the
+# network's own x0 meets the path with the steps it makes. About 2.5x the unguided sample on the
+# CPU; the library defaults (an x0 edit at every step, no steering) cost 1.25x, meet the path to
+# 1-2 cm and slide (skating 0.88-0.96 on these paths).
+guidance:
+  pace:
+    opt_steps: window
+    steer_window: [0.3, 0.0]
+    steer_iters: 2

@@ -5,7 +5,9 @@
 // the skating ratio; with the skeleton term at 0.5 its bones stretch over 1 cm; with the floor term at
 // every step it sinks into a crouch); on the zigzag, where this model's pair
 // collides without the adapter, the adapter cuts the penetrating frames by half or more and leaves
-// the leader's error as it was; on the figure eight the turn term cuts the leader's slide.
+// the leader's error as it was; on the figure eight the turn term cuts the leader's slide (those with
+// the library's Pace defaults); with builtin.yaml as shipped the steered leader walks a path with a
+// quarter turn with its own steps, where the x0 edit slides.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -17,7 +19,10 @@
 namespace lf::experiment {
 namespace {
 
-GenerateConfig builtin(const std::vector<std::string>& sets) { return test::builtin_config(sets); }
+/// The library's Pace defaults (an x0 edit at every step) and the prompt they were measured with.
+GenerateConfig builtin(const std::vector<std::string>& sets) { return test::builtin_fast_config(sets); }
+/// configs/generate/builtin.yaml as shipped: its caption, the x0 edit only in the window, then steering.
+GenerateConfig builtin_steered(const std::vector<std::string>& sets) { return test::builtin_config(sets); }
 
 double num(const io::Json& m, const char* key) { return m.at(key).as_number(); }
 
@@ -79,6 +84,35 @@ TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEightAndShakesTheRoot) {
   EXPECT_LE(num(carried, "avg_err_m"), 0.12);
   EXPECT_LE(num(turned, "leader_bone_length_std_m"), 0.015);
   EXPECT_GE(num(turned, "leader_root_jitter_m"), 1.5 * num(carried, "leader_root_jitter_m"));
+}
+
+// configs/generate/builtin.yaml steers the leader (docs/guidance.md "Steering the leader's walk"):
+// on a walking-speed path with a quarter turn its network walks there with its own steps: the path
+// within 10 cm, its feet off the floor between steps, its skating within issue 14's bound of its
+// text-only walk, its bones whole. The x0 edit at every step (the library's defaults, same caption)
+// meets the path closer and slides.
+TEST(BuiltinGuidance, TheSteeredLeaderWalksThePathWithItsOwnSteps) {
+  const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/gentle/corner.csv") + "]";
+  const std::string caption = "text=" + builtin_steered({}).text;
+  auto text_only = builtin_steered({tr, "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
+  auto steered = builtin_steered({tr});
+  auto edited = builtin({tr, caption});
+  const auto mt = generate(text_only).metrics, ms = generate(steered).metrics, me = generate(edited).metrics;
+  auto line = [&](const char* what, const io::Json& m) {
+    std::printf("[guidance] corner %-22s err %.3f m skate %.3f feet down %.2f bones %.2f cm\n", what,
+                num(m, "avg_err_m"), num(m, "leader_foot_skating_ratio"), num(m, "leader_foot_contact_ratio"),
+                100 * num(m, "leader_bone_length_std_m"));
+  };
+  line("text only", mt);
+  line("steered (builtin.yaml)", ms);
+  line("x0 edit at every step", me);
+  EXPECT_GT(num(mt, "avg_err_m"), 0.5);
+  EXPECT_LE(num(ms, "avg_err_m"), 0.10);
+  EXPECT_LE(num(ms, "leader_foot_skating_ratio"), 1.5 * num(mt, "leader_foot_skating_ratio") + 0.05);
+  EXPECT_LE(num(ms, "leader_bone_length_std_m"), 0.01);
+  EXPECT_LE(num(ms, "leader_foot_contact_ratio"), 0.9);               // it lifts its feet: it steps
+  EXPECT_LE(num(me, "avg_err_m"), num(ms, "avg_err_m"));              // the edit meets the path closer ...
+  EXPECT_GE(num(me, "leader_foot_skating_ratio"), num(ms, "leader_foot_skating_ratio") + 0.3);  // ... and slides
 }
 
 TEST(BuiltinGuidance, TheAdapterCutsTheCollisionsOfTheZigzag) {
