@@ -1,7 +1,7 @@
 # The adapter under builtin.yaml's steered guidance where the pair can collide (docs/guidance.md
 # "Steering the leader's walk"): leader 2 on the four gentle paths as written, i.e. starting where
 # person 1 stands, x 10 seeds; adapter off, on (its x0 edit, the default) and steering the follower
-# instead (adapter.edit false, adapter.steer_weight 1: its hinges in the steering loss). About 8 min:
+# instead (adapter.edit false, adapter.steer_weight 1: its hinges in the steering loss). About 4 min:
 #   lf ablate --config configs/ablate/walk_steered_collision.yaml --out out/eval_builtin/walk_steered_collision
 kind: generate
 base: configs/generate/builtin.yaml

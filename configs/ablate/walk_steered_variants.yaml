@@ -8,6 +8,7 @@ kind: generate
 base: configs/generate/builtin.yaml
 set:
   # the library's Pace defaults underneath (each variant sets its own steering)
+  - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0

@@ -34,13 +34,14 @@ long_take:
   overlap: 30
 seed: 0
 # The leader walks the path instead of being carried along it (docs/guidance.md "Steering the
-# leader's walk"): the Pace Controller's x0 edit only inside its window {0.7, 0.3}, then from
-# t/T = 0.3 to the end x_t steered through the network (2 gradient steps per step) so that the
-# network's own x0 meets the path with the steps it makes. About 2.5x the unguided sample on the
-# CPU; the library defaults (an x0 edit at every step, no steering) cost 1.25x, meet the path to
-# 1-2 cm and slide (skating 0.88-0.96 on these paths).
+# leader's walk"): the Pace Controller's x0 edit (and its replacement of x_t) from t/T = 0.7 down to
+# the step before the last; the last step is the network's own prediction, at an x_t steered
+# through the network (2 gradient steps) so that it meets the path: the network puts the feet
+# under the body. About 1.1x the unguided sample on the CPU; the library defaults (an x0 edit at
+# every step, no steering) meet the path to 1-2 cm and slide (skating 0.91-0.96 on these paths).
 guidance:
   pace:
+    window: [0.7, 0.01]
     opt_steps: window
-    steer_window: [0.3, 0.0]
+    steer_window: [0.0, 0.0]
     steer_iters: 2

@@ -22,7 +22,7 @@ inline experiment::GenerateConfig builtin_config(const std::vector<std::string>&
 }
 
 inline experiment::GenerateConfig builtin_fast_config(const std::vector<std::string>& sets) {
-  std::vector<std::string> all = {"text=two people walk together, one leading the other.",
+  std::vector<std::string> all = {"text=two people walk together, one leading the other.", "guidance.pace.window=[0.7,0.3]",
                                   "guidance.pace.opt_steps=all", "guidance.pace.steer_window=[0.5,0]",
                                   "guidance.pace.steer_iters=0"};
   all.insert(all.end(), sets.begin(), sets.end());

@@ -21,7 +21,8 @@ namespace {
 
 /// The library's Pace defaults (an x0 edit at every step) and the prompt they were measured with.
 GenerateConfig builtin(const std::vector<std::string>& sets) { return test::builtin_fast_config(sets); }
-/// configs/generate/builtin.yaml as shipped: its caption, the x0 edit only in the window, then steering.
+/// configs/generate/builtin.yaml as shipped: its caption, the x0 edit down to the step before the last,
+/// the last step the network's at a steered x_t.
 GenerateConfig builtin_steered(const std::vector<std::string>& sets) { return test::builtin_config(sets); }
 
 double num(const io::Json& m, const char* key) { return m.at(key).as_number(); }
@@ -86,18 +87,23 @@ TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEightAndShakesTheRoot) {
   EXPECT_GE(num(turned, "leader_root_jitter_m"), 1.5 * num(carried, "leader_root_jitter_m"));
 }
 
-// configs/generate/builtin.yaml steers the leader (docs/guidance.md "Steering the leader's walk"):
+// configs/generate/builtin.yaml leaves the last step to the network, steered onto the path (docs/
+// guidance.md "Steering the leader's walk"):
 // on a walking-speed path with a quarter turn its network walks there with its own steps: the path
 // within 10 cm, its feet off the floor between steps, its skating within issue 14's bound of its
 // text-only walk, its bones whole. The x0 edit at every step (the library's defaults, same caption)
-// meets the path closer and slides.
+// meets the path closer and slides; the last two steps left to the network unsteered keep the feet
+// and drift off the path.
 TEST(BuiltinGuidance, TheSteeredLeaderWalksThePathWithItsOwnSteps) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/gentle/corner.csv") + "]";
   const std::string caption = "text=" + builtin_steered({}).text;
   auto text_only = builtin_steered({tr, "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
   auto steered = builtin_steered({tr});
   auto edited = builtin({tr, caption});
-  const auto mt = generate(text_only).metrics, ms = generate(steered).metrics, me = generate(edited).metrics;
+  // The last two steps the network's with nothing steering them: the same feet, off the path.
+  auto unsteered = builtin_steered({tr, "guidance.pace.window=[0.7,0.03]", "guidance.pace.steer_iters=0"});
+  const auto mt = generate(text_only).metrics, ms = generate(steered).metrics, me = generate(edited).metrics,
+             mu = generate(unsteered).metrics;
   auto line = [&](const char* what, const io::Json& m) {
     std::printf("[guidance] corner %-22s err %.3f m skate %.3f feet down %.2f bones %.2f cm\n", what,
                 num(m, "avg_err_m"), num(m, "leader_foot_skating_ratio"), num(m, "leader_foot_contact_ratio"),
@@ -106,6 +112,7 @@ TEST(BuiltinGuidance, TheSteeredLeaderWalksThePathWithItsOwnSteps) {
   line("text only", mt);
   line("steered (builtin.yaml)", ms);
   line("x0 edit at every step", me);
+  line("last 2 steps unsteered", mu);
   EXPECT_GT(num(mt, "avg_err_m"), 0.5);
   EXPECT_LE(num(ms, "avg_err_m"), 0.10);
   EXPECT_LE(num(ms, "leader_foot_skating_ratio"), 1.5 * num(mt, "leader_foot_skating_ratio") + 0.05);
@@ -113,6 +120,8 @@ TEST(BuiltinGuidance, TheSteeredLeaderWalksThePathWithItsOwnSteps) {
   EXPECT_LE(num(ms, "leader_foot_contact_ratio"), 0.9);               // it lifts its feet: it steps
   EXPECT_LE(num(me, "avg_err_m"), num(ms, "avg_err_m"));              // the edit meets the path closer ...
   EXPECT_GE(num(me, "leader_foot_skating_ratio"), num(ms, "leader_foot_skating_ratio") + 0.3);  // ... and slides
+  EXPECT_GE(num(mu, "avg_err_m"), num(ms, "avg_err_m") + 0.05);       // the steered last step holds the path
+  EXPECT_LE(num(mu, "leader_foot_skating_ratio"), num(ms, "leader_foot_skating_ratio") + 0.1);
 }
 
 TEST(BuiltinGuidance, TheAdapterCutsTheCollisionsOfTheZigzag) {
