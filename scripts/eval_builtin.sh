@@ -4,7 +4,7 @@
 # the guidance tables on the walking paths (leader 1, leader 2, the parts, the adapter on collisions;
 # builtin.yaml's steered guidance on the gentle paths: walk_steered_*).
 # Needs ../shared/data (the training set is built from it) and a build (bash scripts/test.sh).
-# About 167 min on a 2-core CPU (the steered tables 6 + 6 + 8 + 12 + 3 + 5, heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6, the
+# About 160 min on a 2-core CPU (the steered tables 3 + 3 + 4 + 12 + 2 + 6 + 8, heldout 5, the ablations 4 + 3 + 3 + 6 + 2 + 1, steering 25 + 5 + 6, the
 # turn term and the skeleton weight 4 + 9 + 12 + 12 + 5, the floor term 12, the turn term's jitter 10, the velocities 5); results
 # under OUT.
 #   bash scripts/eval_builtin.sh [CHECKPOINT [OUT [TABLES...]]]
@@ -14,7 +14,8 @@
 # walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
 # walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
 # walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity walk_guidance_adapter_cost
-# walk_steered_leader1 walk_steered_leader2 walk_steered_collision walk_steered_variants walk_steered_caption walk_steered_tight.
+# walk_steered_leader1 walk_steered_leader2 walk_steered_collision walk_steered_variants walk_steered_caption walk_steered_tight
+# walk_steered_late.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 LF="${LF:-./build/apps/lf/lf}"
@@ -23,7 +24,7 @@ OUT="${2:-out/eval_builtin}"
 shift $(( $# > 2 ? 2 : $# ))
 TABLES=("$@")
 [ ${#TABLES[@]} -gt 0 ] || TABLES=(walk_steered_leader1 walk_steered_leader2 walk_steered_collision walk_steered_variants
-  walk_steered_caption walk_steered_tight heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
+  walk_steered_caption walk_steered_tight walk_steered_late heldout walk_guidance_leader1 walk_guidance_leader2 walk_guidance_collision walk_guidance_ablation
   walk_guidance_pace walk_guidance_pace_parts walk_guidance_steer walk_guidance_steer_full walk_guidance_steer_cost
   walk_guidance_turn walk_guidance_turn_bones walk_guidance_turn_bones_leader1 walk_guidance_turn_bones_leader2
   walk_guidance_body_last_step walk_guidance_floor walk_guidance_turn_jitter walk_guidance_velocity walk_guidance_adapter_cost)
