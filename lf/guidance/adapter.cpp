@@ -16,7 +16,6 @@
 #include "lf/guidance/pace_controller.h"
 #include "lf/motion/features.h"
 #include "lf/motion/temporal.h"
-#include "lf/motion/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
@@ -131,11 +130,8 @@ std::pair<torch::Tensor, torch::Tensor> Adapter::pair_joints(const torch::Tensor
 
 torch::Tensor Adapter::steer_loss(const torch::Tensor& x0) const {
   auto [ja, jb] = pair_joints_grad(x0);                                                  // (B, T, 22, 3)
-  auto gaps = motion::capsule_gaps(ja, jb, *caps_d_);                                    // (B, T, 21, 21)
-  auto cap = (cfg_.capsule_margin - gaps).clamp_min(0).pow(2).sum({1, 2, 3});            // (B,)
-  auto d = motion::vec3::safe_norm(ja - jb);                                             // (B, T, 22)
-  auto joint = (cfg_.delta - d).clamp_min(0).pow(2).sum({1, 2});                          // (B,)
-  return cap + joint;
+  return (capsule_hinge_terms(ja, jb, *caps_d_, cfg_.capsule_margin) + joint_hinge_terms(ja, jb, cfg_.delta))
+      .sum(1);                                                                           // (B, T) -> (B,)
 }
 
 torch::Tensor Adapter::adapt(const torch::Tensor& x0, AdapterResult* result, bool edit_velocity) const {

@@ -30,12 +30,16 @@ torch::Tensor frame_weights(const torch::Tensor& mask, c10::IntArrayRef lead, co
 
 }  // namespace
 
-torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b, double delta,
-                               const torch::Tensor& frame_mask) {
+torch::Tensor joint_hinge_terms(const torch::Tensor& joints_a, const torch::Tensor& joints_b, double delta) {
   check_pair(joints_a, joints_b, "joint_hinge_loss");
   LF_CHECK(delta > 0, "joint_hinge_loss: got delta {}, expected a positive distance in metres", delta);
   auto d = safe_norm(joints_a - joints_b);                 // (..., 22)
-  auto h = (delta - d).clamp_min(0).pow(2).sum(-1);        // (...)
+  return (delta - d).clamp_min(0).pow(2).sum(-1);          // (...)
+}
+
+torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b, double delta,
+                               const torch::Tensor& frame_mask) {
+  auto h = joint_hinge_terms(joints_a, joints_b, delta);   // (...)
   auto w = frame_weights(frame_mask, h.sizes(), h.options(), "joint_hinge_loss");
   return (w.defined() ? h * w : h).sum();
 }
@@ -47,12 +51,17 @@ torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Ten
                             frame_mask);
 }
 
-torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
-                                 const motion::CapsuleSet& caps, double margin, const torch::Tensor& frame_mask) {
+torch::Tensor capsule_hinge_terms(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
+                                  const motion::CapsuleSet& caps, double margin) {
   check_pair(joints_a, joints_b, "capsule_hinge_loss");
   LF_CHECK(margin >= 0, "capsule_hinge_loss: got margin {}, expected >= 0 metres", margin);
-  auto gaps = motion::capsule_gaps(joints_a, joints_b, caps);        // (..., 21, 21) = d - ra - rb
-  auto h = (margin - gaps).clamp_min(0).pow(2).sum({-2, -1});  // (...)
+  auto gaps = motion::capsule_gaps(joints_a, joints_b, caps);  // (..., 21, 21) = d - ra - rb
+  return (margin - gaps).clamp_min(0).pow(2).sum({-2, -1});   // (...)
+}
+
+torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
+                                 const motion::CapsuleSet& caps, double margin, const torch::Tensor& frame_mask) {
+  auto h = capsule_hinge_terms(joints_a, joints_b, caps, margin);  // (...)
   auto w = frame_weights(frame_mask, h.sizes(), h.options(), "capsule_hinge_loss");
   return (w.defined() ? h * w : h).sum();
 }

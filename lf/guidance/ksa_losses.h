@@ -22,6 +22,9 @@ constexpr double kVelocityCosEps = 1e-6;
 torch::Tensor joint_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b, double delta,
                                const torch::Tensor& frame_mask = {});
 
+/// joint_hinge_loss's per-frame terms, before the mask and the sum: (..., 22, 3) pair -> (...).
+torch::Tensor joint_hinge_terms(const torch::Tensor& joints_a, const torch::Tensor& joints_b, double delta);
+
 /// Σ_{frames, 21×21 cross pairs} max(0, r_a + r_b + margin − d)², d the segment distance.
 /// joints (..., 22, 3); margin >= 0 metres; frame_mask as in joint_hinge_loss.
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
@@ -29,6 +32,9 @@ torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Ten
 /// The same with a prebuilt CapsuleSet (on the joints' device, of their dtype).
 torch::Tensor capsule_hinge_loss(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
                                  const motion::CapsuleSet& caps, double margin, const torch::Tensor& frame_mask = {});
+/// capsule_hinge_loss's per-frame terms, before the mask and the sum: (..., 22, 3) pair -> (...).
+torch::Tensor capsule_hinge_terms(const torch::Tensor& joints_a, const torch::Tensor& joints_b,
+                                  const motion::CapsuleSet& caps, double margin);
 
 /// Paper eq. 7 read as the cosine similarity of per-joint velocities:
 ///   L = Σ_{t=1}^{n-1} Σ_{j=1}^{22} v_a(t,j)·v_b(t,j) / (|v_a(t,j)| |v_b(t,j)| + eps),
