@@ -1,7 +1,8 @@
 # Tests: one binary per module, linking only that module (plus what its tests read) and
 # lf_testing. Labels: unit (fast, no files), golden (reads ../shared goldens), data (reads real
 # mocap in ../shared/data), slow. Run everything with: ctest --test-dir build
-add_library(lf_testing STATIC support/testing.cpp)
+# An OBJECT library: its objects (and their static initialisers: the allocator tuning) are in every test binary.
+add_library(lf_testing OBJECT support/testing.cpp)
 target_link_libraries(lf_testing PUBLIC lf::core lf::io GTest::gtest GTest::gtest_main)
 lf_target_defaults(lf_testing)
 target_compile_definitions(lf_testing PUBLIC LF_SHARED_DIR="${LF_SHARED_DIR}"

@@ -30,10 +30,12 @@
 #include <string>
 #include <vector>
 
+#include "lf/core/allocator.h"
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
 #include "lf/core/strings.h"
+#include "lf/core/threads.h"
 #include "lf/core/timer.h"
 #include "lf/diffusion/config.h"
 #include "lf/core/cuda_graph.h"
@@ -159,9 +161,11 @@ std::string markdown_table(const Flags& f, const lf::io::Json& j, const std::vec
 }  // namespace
 
 int main(int argc, char** argv) {
+  lf::tune_cpu_allocator();  // as lf does (lf/core/allocator.h)
   try {
     Flags f = parse(argc, argv);
-    if (f.threads > 0) torch::set_num_threads(static_cast<int>(f.threads));
+    const auto threads = lf::set_cpu_threads(
+        f.threads, f.inference.precision == "fast" ? lf::ProductPool::kIntraOp : lf::ProductPool::kBlas);
     torch::Device dev = lf::parse_device(f.device, "--device");
     const int dev_index = dev.is_cuda() ? std::max<int>(0, dev.index()) : 0;
     lf::model::ModelConfig mc;
@@ -183,7 +187,8 @@ int main(int argc, char** argv) {
     j.set("version", lf::version_string());
     j.set("device", dev.str());
     if (!f.label.empty()) j.set("label", f.label);
-    j.set("threads", static_cast<int64_t>(torch::get_num_threads()));
+    j.set("threads", static_cast<int64_t>(threads.intra_op));
+    j.set("blas_threads", static_cast<int64_t>(threads.blas));
     j.set("model", f.model);
     j.set("checkpoint", f.checkpoint.empty() ? std::string("(random weights)") : f.checkpoint);
     j.set("mode", lf::model::describe(plan));

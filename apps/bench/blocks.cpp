@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "lf/core/allocator.h"
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
@@ -55,6 +56,7 @@ int64_t to_int(const std::string& flag, const std::string& v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  lf::tune_cpu_allocator();  // as lf does (lf/core/allocator.h)
   try {
     std::string device = "cuda";
     int64_t batch = 64, frames = 210, iters = 5, warmup = 2;

@@ -11,6 +11,7 @@
 #include "lf/core/interrupt.h"
 #include "lf/core/progress.h"
 #include "lf/core/strings.h"
+#include "lf/core/threads.h"
 #include "lf/data/interhuman.h"
 #include "lf/dist/group.h"
 #include "lf/experiment/pipeline.h"
@@ -115,6 +116,8 @@ int cmd_train(int argc, char** argv) {
     tokenize = [tok, context](const std::vector<std::string>& t) { return tok->tokenize(t, context, true); };
   }
   auto group = join_job("train", cfg.device, a);  // data parallel when launched with several processes
+  // fp32 products (autocast is CUDA-only): OpenBLAS's pool gets the cores (lf/core/threads.h).
+  set_cpu_threads(0, ProductPool::kBlas);
   train::Trainer trainer(cfg, tokenize, group);
   if (words) trainer.set_checkpoint_meta(train::kMetaTextVocab, experiment::word_vocab_json(*words, context));
   if (group->is_main()) io::save_config(cfg.out_dir + "/config.yaml", cfg);

@@ -6,6 +6,7 @@
 
 #include "apps/lf/cli.h"
 #include "apps/lf/commands.h"
+#include "lf/core/allocator.h"
 #include "lf/core/error.h"
 #include "lf/core/interrupt.h"
 #include "lf/core/log.h"
@@ -43,6 +44,7 @@ void usage(std::FILE* f) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  lf::tune_cpu_allocator();  // before the first tensor (lf/core/allocator.h)
   try {
     lf::log::init_from_env();
     if (argc < 2) {

@@ -10,6 +10,7 @@
 #include <set>
 #include <tuple>
 
+#include "lf/core/threads.h"
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
@@ -57,7 +58,7 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.field("seed", seed, {"seed of the initial noise", Range{0, 9.0e15}});
   v.field("noise", noise, {"optional NPY with the initial noise x_T (N, T, 524); overrides seed"});
   v.field("device", device, {"cpu, cuda or cuda:N"});
-  v.field("threads", threads, {"CPU intra-op threads (0 = default)", Range{0, 1024}});
+  v.field("threads", threads, {"CPU threads for the matrix products (0 = the machine's cores); the other pool gets 1 (docs/benchmarks.md \"The CPU's two thread pools\")", Range{0, 1024}});
 }
 
 void LongTakeConfig::visit_fields(FieldVisitor& v) {
@@ -111,7 +112,8 @@ io::Json versions_json() {
 
 GenerationSession::GenerationSession(const GenerateConfig& cfg) : cfg_(cfg) {
   validate_all(cfg_);
-  if (cfg_.threads > 0) torch::set_num_threads(static_cast<int>(cfg_.threads));
+  // The products run in bf16 on the OpenMP pool in fast mode, in fp32 on OpenBLAS's otherwise.
+  set_cpu_threads(cfg_.threads, cfg_.inference.precision == "fast" ? ProductPool::kIntraOp : ProductPool::kBlas);
   torch::Device device = parse_device(cfg_.device, "device");
   Timer timer;
   pipe_ = std::make_unique<InterGenPipeline>(cfg_.model, cfg_.assets.checkpoint, device);
@@ -367,7 +369,9 @@ void write_generation(const std::string& out_dir, GenerateConfig& cfg, const Gen
     if (!r.metrics.is_null()) report.set("metrics", r.metrics);
     report.set("versions", versions_json());
     report.set("device", r.device);
-    report.set("threads", static_cast<int64_t>(torch::get_num_threads()));
+    const auto threads = cpu_threads();
+    report.set("threads", static_cast<int64_t>(threads.intra_op));
+    report.set("blas_threads", static_cast<int64_t>(threads.blas));
     report.set("inference", r.inference);
     report.set("config", config_to_json(cfg));
     for (const auto& kv : extra_report.is_object() ? extra_report.as_object() : io::Json::Object{})

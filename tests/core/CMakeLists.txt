@@ -1,1 +1,1 @@
-lf_add_test(lf_core_tests SOURCES core_test.cpp config_test.cpp DEPS lf::core)
+lf_add_test(lf_core_tests SOURCES core_test.cpp config_test.cpp threads_test.cpp DEPS lf::core)

@@ -4,12 +4,16 @@
 #include <filesystem>
 #include <random>
 
+#include "lf/core/allocator.h"
 #include "lf/core/error.h"
 #include "lf/io/npy.h"
 
 namespace fs = std::filesystem;
 
 namespace lf::test {
+
+// Every test binary allocates as the apps do (lf/core/allocator.h), before main and its first tensor.
+const AllocatorTuning kAllocatorTuning = tune_cpu_allocator();
 
 std::string shared_root() {
   const char* env = std::getenv("LF_SHARED_DIR");
