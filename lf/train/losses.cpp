@@ -5,6 +5,7 @@
 
 #include "lf/core/error.h"
 #include "lf/core/random.h"
+#include "lf/motion/capsule.h"
 #include "lf/motion/features.h"
 #include "lf/motion/rotation.h"
 #include "lf/motion/skeleton.h"
@@ -76,7 +77,7 @@ const std::array<int64_t, 4> kFootJoints = {motion::kFootLeft[0], motion::kFootL
 std::vector<std::pair<std::string, torch::Tensor>> LossTerms::named() const {
   return {{"simple", simple}, {"DM", dm},       {"JA", ja},     {"RO", ro},       {"VEL_A", vel_a},
           {"BL_A", bl_a},     {"FC_A", fc_a},   {"A", a},       {"VEL_B", vel_b}, {"BL_B", bl_b},
-          {"FC_B", fc_b},     {"B", b},         {"total", total}, {"inter_total", inter_total}};
+          {"FC_B", fc_b},     {"B", b},         {"total", total}, {"inter_total", inter_total}, {"PEN", pen}};
 }
 
 torch::Tensor simple_loss(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
@@ -197,6 +198,24 @@ torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::T
   return over_batch(per_sample(l, mask.slice(1, 0, -1).to(opts)), tmask.to(opts), totals);
 }
 
+torch::Tensor penetration_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
+                               const torch::Tensor& mask, const torch::Tensor& tmask, const BatchTotals& totals) {
+  LF_CHECK_SHAPE(pred_joints, {-1, -1, 2, motion::kNumJoints, kXyz}, "PEN prediction joints (B, T, 2, 22, 3)");
+  LF_CHECK(tgt_joints.sizes() == pred_joints.sizes(), "PEN: the target joints must have the prediction's shape");
+  check_masks(pred_joints, mask, tmask);
+  const motion::CapsuleSet caps(motion::CapsuleConfig{}, pred_joints.device(), pred_joints.scalar_type());
+  auto gaps = motion::capsule_gaps(pred_joints.select(2, 0), pred_joints.select(2, 1), caps);  // (B, T, 21, 21)
+  auto l = torch::relu(-gaps).pow(2).sum({-2, -1});                                              // (B, T)
+  torch::Tensor apart;                                                                            // (B, T)
+  {
+    torch::NoGradGuard no_grad;
+    auto tj = tgt_joints.detach();
+    apart = std::get<0>(motion::capsule_gaps(tj.select(2, 0), tj.select(2, 1), caps).flatten(-2).min(-1)) >= 0;
+  }
+  // Frames where the target overlaps count as 0 but stay in the per-sample mean over valid frames.
+  return over_batch(per_sample(l * apart.to(l.options()), mask.to(l.options())), tmask.to(l.options()), totals);
+}
+
 LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target, const torch::Tensor& mask,
                          const torch::Tensor& timestep_mask, const motion::Normalizer& norm, const LossWeights& w,
                          const BatchTotals& totals) {
@@ -230,7 +249,8 @@ LossTerms compute_losses(const torch::Tensor& pred, const torch::Tensor& target,
   };
   person(0, r.vel_a, r.bl_a, r.fc_a, r.a);
   person(1, r.vel_b, r.bl_b, r.fc_b, r.b);
-  r.total = r.a + r.b + r.inter_total;
+  r.pen = w.pen > 0 ? penetration_loss(pj, tj, m, tm, totals) * w.pen : torch::zeros({}, opts);
+  r.total = r.a + r.b + r.inter_total + r.pen;
   return r;
 }
 

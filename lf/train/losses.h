@@ -45,6 +45,9 @@ struct LossWeights {
   /// (the ground truth's own foot contacts, by the same test: a predicted foot is penalised for
   /// moving where the recorded foot stands, and a body that stops moving its feet earns nothing).
   bool fc_target_contacts = false;
+  /// PEN (lf's, not InterGen's; 0 = off, the reference's objective): the two predicted bodies'
+  /// capsule overlap (lf/motion/capsule.h) in frames where the target's bodies do not overlap.
+  double pen = 0.0;
 };
 
 /// Every named term (already weighted), 0-dim tensors. Keys as in the golden losses.json.
@@ -52,9 +55,10 @@ struct LossTerms {
   torch::Tensor simple, dm, ja, ro, inter_total;  ///< InterLoss; inter_total = simple + DM + JA + RO
   torch::Tensor vel_a, bl_a, fc_a, a;             ///< GeometricLoss person A; a = VEL_A + BL_A + FC_A
   torch::Tensor vel_b, bl_b, fc_b, b;             ///< person B
-  torch::Tensor total;                            ///< a + b + inter_total (what is minimised)
+  torch::Tensor pen;                              ///< PEN (0 unless LossWeights::pen > 0)
+  torch::Tensor total;                            ///< a + b + inter_total + pen (what is minimised)
 
-  /// (key, term): simple, DM, JA, RO, VEL_A, BL_A, FC_A, A, VEL_B, BL_B, FC_B, B, total, inter_total.
+  /// (key, term): simple, DM, JA, RO, VEL_A, BL_A, FC_A, A, VEL_B, BL_B, FC_B, B, total, inter_total, PEN.
   std::vector<std::pair<std::string, torch::Tensor>> named() const;
 };
 
@@ -102,6 +106,13 @@ torch::Tensor bone_length_loss(const torch::Tensor& pred_joints, const torch::Te
 torch::Tensor foot_contact_loss(const torch::Tensor& pred_joints, const torch::Tensor& mask,
                                 const torch::Tensor& tmask, const BatchTotals& totals = {},
                                 const torch::Tensor& contact_joints = {});
+
+/// PEN: per frame Σ over the 21×21 cross pairs of bones of max(0, r_a + r_b − d)² (metres², d the
+/// segment distance of the PREDICTED bodies), counted only in valid frames where the TARGET's bodies
+/// do not overlap (a prompt that asks for contact keeps its contact); t <= T_BAR as the geometric
+/// terms. pred_joints, tgt_joints (B, T, 2, 22, 3).
+torch::Tensor penetration_loss(const torch::Tensor& pred_joints, const torch::Tensor& tgt_joints,
+                               const torch::Tensor& mask, const torch::Tensor& tmask, const BatchTotals& totals = {});
 
 // ---- the full objective ---------------------------------------------------------------------
 

@@ -37,6 +37,8 @@ void LossWeightsConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("fc_target_contacts", w.fc_target_contacts,
           {"FC penalises the predicted feet where the TARGET's feet are down (the ground truth's contacts), "
            "not where the prediction's are (InterGen): standing still no longer lowers the term"});
+  v.field("pen", w.pen, {"weight of the two-person overlap term (PEN, lf's): the predicted bodies' squared capsule "
+                         "overlap in frames where the target's bodies are apart (0 = off, InterGen's objective)", nonneg});
 }
 
 void TrainConfig::visit_fields(lf::FieldVisitor& v) {

@@ -41,14 +41,15 @@ void expect_terms_match(const tr::LossTerms& terms, const lf::io::Json& expected
                         const char* which) {
   int checked = 0;
   for (const auto& [key, value] : terms.named()) {
-    double want = key == "inter_total" ? inter_total : expected.at(key).as_number();
+    // PEN is lf's own term, off by default: the reference's objective has none.
+    double want = key == "inter_total" ? inter_total : key == "PEN" ? 0.0 : expected.at(key).as_number();
     double got = value.item<double>();
     double e = rel_err(got, want);
     std::printf("[ parity   ] %s %-11s got %.9g want %.9g rel %.2e\n", which, key.c_str(), got, want, e);
     EXPECT_LE(e, kRelTol) << which << " " << key << ": got " << got << ", expected " << want;
     ++checked;
   }
-  EXPECT_EQ(checked, 14);
+  EXPECT_EQ(checked, 15);
 }
 
 /// The inputs of the golden loss call (README: losses.json).
@@ -178,6 +179,66 @@ TEST(TrainLossGrad, TargetContactFootTermMatchesFiniteDifferences) {
   EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::foot_contact_loss(p, s.mask, s.tmask, {}, tp); },
                              pp),
             kGradTol);
+}
+
+/// Person b of the pair moved `dx` metres along x in frames `from`.. of (2, 4, 2, 22, 3) joints.
+torch::Tensor shift_b(const torch::Tensor& joints, double dx, int64_t from = 0) {
+  auto j = joints.clone();
+  j.slice(1, from).select(2, 1).select(-1, 0).add_(dx);
+  return j;
+}
+
+/// The same pair put on top of each other: person b, in its own pose, translated so that its pelvis
+/// is `dx` along x from person a's, frame by frame (no two bones exactly parallel).
+torch::Tensor overlapping(const torch::Tensor& joints, double dx) {
+  auto j = joints.clone();
+  auto pa = joints.select(2, 0).select(-2, 0), pb = joints.select(2, 1).select(-2, 0);  // (B, T, 3) pelvises
+  auto move = (pa - pb).unsqueeze(-2);                                                   // (B, T, 1, 3)
+  j.select(2, 1).add_(move);
+  j.select(2, 1).select(-1, 0).add_(dx);
+  return j;
+}
+
+TEST(TrainLossGrad, PenetrationTermMatchesFiniteDifferences) {
+  SmallJoints s;
+  // The predicted bodies half overlap (0.15 m apart: torsos of radius 0.13-0.14); the target's are apart.
+  auto pred = overlapping(s.pred, 0.15), tgt = shift_b(s.tgt, 2.0);
+  auto pen = tr::penetration_loss(pred, tgt, s.mask, s.tmask);
+  EXPECT_GT(pen.item<double>(), 1e-3);
+  EXPECT_LT(scaled_gradcheck([&](const torch::Tensor& p) { return tr::penetration_loss(p, tgt, s.mask, s.tmask); },
+                             pred), kGradTol);
+}
+
+TEST(TrainLossSemantics, PenetrationCountsOnlyFramesWhereTheTargetIsApart) {
+  SmallJoints s;
+  auto mask = torch::ones({2, 4}, torch::kFloat64);
+  auto apart = shift_b(s.tgt, 2.0);          // recorded 2 m further apart in every frame
+  auto pred = overlapping(s.pred, 0.15);     // predicted on top of each other in every frame
+  const double all = tr::penetration_loss(pred, apart, mask, s.tmask).item<double>();
+  EXPECT_GT(all, 1e-3);
+  // Apart bodies cost nothing, however the target lies.
+  EXPECT_EQ(tr::penetration_loss(shift_b(s.pred, 3.0), apart, mask, s.tmask).item<double>(), 0.0);
+  // Where the recorded pair is in contact (on top of each other) the overlap is asked for: not penalised.
+  auto contact = overlapping(s.tgt, 0.0);
+  EXPECT_EQ(tr::penetration_loss(pred, contact, mask, s.tmask).item<double>(), 0.0);
+  // Contact recorded in frames 2-3 only: frames 0-1 count, and the per-sample mean still divides by
+  // the 4 valid frames, so it is half the mean over a mask of frames 0-1 alone.
+  auto half = apart.clone();
+  half.slice(1, 2).copy_(contact.slice(1, 2));
+  auto first_two = torch::tensor({1., 1., 0., 0., 1., 1., 0., 0.}, torch::kFloat64).view({2, 4});
+  const double counted = tr::penetration_loss(pred, half, mask, s.tmask).item<double>();
+  EXPECT_GT(counted, 0.0);
+  // (up to the masked means' + 1e-7 in their denominators)
+  EXPECT_NEAR(counted, 0.5 * tr::penetration_loss(pred, apart, first_two, s.tmask).item<double>(), 1e-7 * counted);
+  // Off by default: the objective is InterGen's, bit for bit, and PEN is 0.
+  NoisyPair np(8, 3, 0.1);
+  auto m8 = torch::ones({2, 8}, torch::kFloat64), t8 = torch::ones({2}, torch::kFloat64);
+  const auto off = tr::compute_losses(np.pred, np.target, m8, t8, np.norm);
+  EXPECT_EQ(off.pen.item<double>(), 0.0);
+  tr::LossWeights w;
+  w.pen = 5.0;
+  const auto on = tr::compute_losses(np.pred, np.target, m8, t8, np.norm, w);
+  EXPECT_DOUBLE_EQ(on.total.item<double>(), off.total.item<double>() + on.pen.item<double>());
 }
 
 /// One person, 5 frames, every foot joint on the floor (y = 0.01); the feet move along x by `step`
