@@ -37,7 +37,8 @@ seed: 0
 # leader's walk"): the Pace Controller's x0 edit (and its replacement of x_t) from t/T = 0.7 down to
 # the step before the last; the last step is the network's own prediction, at an x_t steered
 # through the network (2 gradient steps) so that it meets the path: the network puts the feet
-# under the body. About 1.1x the unguided sample on the CPU; the library defaults (an x0 edit at
+# under the body. 1.17x the unguided sample on the CPU (lf_bench; 1.7x on a GPU at batch 1,
+# docs/benchmarks.md); the library defaults (an x0 edit at
 # every step, no steering) meet the path to 1-2 cm and slide (skating 0.91-0.96 on these paths).
 guidance:
   pace:
