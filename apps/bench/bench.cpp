@@ -108,6 +108,14 @@ Flags parse(int argc, char** argv) {
     }
   }
   f.inference.validate();
+  const auto variants = lf::split(f.variants, ",");
+  for (size_t i = 0; i < variants.size(); ++i) {  // each is one key of the JSON: a repeat would overwrite it
+    const auto& v = variants[i];
+    LF_CHECK(v == "unguided" || v == "pace" || v == "adapter" || v == "both",
+             "lf_bench: --variants: unknown '{}' (expected unguided, pace, adapter, both)", v);
+    LF_CHECK(std::count(variants.begin(), variants.begin() + static_cast<std::ptrdiff_t>(i), v) == 0,
+             "lf_bench: --variants: '{}' is listed twice", v);
+  }
   lf::io::apply_overrides(f.guidance, f.guidance_sets, "--guidance");  // before the model is built
   LF_CHECK(f.batch >= 1 && f.samples >= 1, "lf_bench: --batch and --samples must be at least 1");
   return f;
@@ -262,8 +270,6 @@ int main(int argc, char** argv) {
       auto config_of = [&f](const std::string& v) {
         lf::guidance::GuidanceConfig gc = f.guidance;  // defaults (both terms on, leader 1) + --guidance
         gc.adapter.skip_clear = f.skip_clear;
-        LF_CHECK(v == "unguided" || v == "pace" || v == "adapter" || v == "both",
-                 "lf_bench: --variants: unknown '{}' (expected unguided, pace, adapter, both)", v);
         gc.pace.enabled = v == "pace" || v == "both";
         gc.adapter.enabled = v == "adapter" || v == "both";
         return gc;

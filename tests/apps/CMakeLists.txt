@@ -20,3 +20,12 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
                    $<TARGET_FILE:lf_cli> $<TARGET_FILE:lf_cli_tests>)
   set_tests_properties(Link.LibstdcxxIsSearchedBeforeLibtorch PROPERTIES LABELS unit)
 endif()
+
+# lf_bench checks its flags before it builds or times anything (seconds, not the minutes of a run).
+if(TARGET lf_bench)
+  add_test(NAME Bench.ARepeatedVariantIsOneErrorBeforeAnyWork
+           COMMAND lf_bench --sample-steps 50 --variants unguided,both,unguided)
+  set_tests_properties(Bench.ARepeatedVariantIsOneErrorBeforeAnyWork PROPERTIES
+                       PASS_REGULAR_EXPRESSION "lf_bench: error: lf_bench: --variants: 'unguided' is listed twice"
+                       TIMEOUT 10 LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
