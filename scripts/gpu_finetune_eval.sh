@@ -6,16 +6,18 @@
 #            training set, runs the speed table (BENCH=0: none), then starts every variant from INIT
 #            (scripts/gpu_train_variants.sh) until DEADLINE seconds after the start
 #   PHASE=2 DEADLINE=560 bash scripts/gpu_finetune_eval.sh NAME:SETS ...   resumes them until about
-#            DEADLINE - 110 s, then runs `lf heldout` on every variant at every CFG weight of CFGS (in
-#            parallel), and puts the EMA weights (12 MiB parts) and one results.tar.gz (training
+#            DEADLINE - HELDOUT_S, then runs `lf heldout` on every variant at every CFG weight of CFGS
+#            (in parallel, each given HELDOUT_S - 40 s), and puts the EMA weights (12 MiB parts) and one results.tar.gz (training
 #            logs, held-out tables) in $OUT
 # Carry .gpu_shared (bash scripts/make_gpu_shared.sh train) and .gpu_ckpt (INIT). Common settings as
 # gpu_train_variants.sh (STEPS, SETS); MODEL_SETS = the variants' sizes for lf heldout (the GPU recipe).
+# HELDOUT_S (default 200): on 2026-12-24 six held-out runs side by side did not finish in 90 s on an
+# H200 (and were then run on the CPU, docs/training.md): give them more, or fewer CFGS.
 T0=$SECONDS
 PHASE="${PHASE:-1}"; DEADLINE="${DEADLINE:-560}"; BENCH="${BENCH:-1}"
 export LF_SHARED_DIR="${LF_SHARED_DIR:-$PWD/.gpu_shared}"
 export INIT="${INIT:-.gpu_ckpt/init.pt}"
-CFGS="${CFGS:-5 9.5}"
+CFGS="${CFGS:-5 9.5}"; HELDOUT_S="${HELDOUT_S:-200}"
 MODEL_SETS="${MODEL_SETS:-model.num_layers=4,model.latent_dim=192,model.ff_size=384}"
 source scripts/gpu_common.sh
 el() { echo "$((SECONDS - T0))"; }
@@ -49,7 +51,7 @@ if [ "$PHASE" = 1 ]; then
   rm -rf "$OUT"/*/   # the weights come back after phase 2
   exit 0
 fi
-TIME_S=$((DEADLINE - $(el) - 110)) RESUME=1 bash scripts/gpu_train_variants.sh "$@" > "$OUT/train.txt" 2>&1
+TIME_S=$((DEADLINE - $(el) - HELDOUT_S)) RESUME=1 bash scripts/gpu_train_variants.sh "$@" > "$OUT/train.txt" 2>&1
 cat "$OUT/train.txt"
 echo "== t=$(el): held out"
 mkdir -p out/heldout_gpu
@@ -58,7 +60,7 @@ for v in "$@"; do
   name="${v%%:*}"
   for w in $CFGS; do
     d="out/heldout_gpu/${name}_cfg$w"
-    timeout 90 "$LF" heldout --config configs/eval/heldout_builtin.yaml --out "$d" --quiet \
+    timeout $((HELDOUT_S - 40)) "$LF" heldout --config configs/eval/heldout_builtin.yaml --out "$d" --quiet \
       --set "set=[device=cuda,assets.checkpoint=out/variants/$name/final.ema.pt,$MODEL_SETS,diffusion.cfg_weight=$w]" \
       > "$d.txt" 2>&1 &
     pids+=($!)
@@ -66,7 +68,12 @@ for v in "$@"; do
 done
 for p in "${pids[@]}"; do wait "$p"; done
 echo "== t=$(el)"
-for d in out/heldout_gpu/*/; do echo "-- $d"; cat "$d/table.md" 2>/dev/null || tail -5 "${d%/}.txt"; done
+for v in "$@"; do
+  for w in $CFGS; do
+    d="out/heldout_gpu/${v%%:*}_cfg$w"; echo "-- $d"
+    cat "$d/table.md" 2>/dev/null || { echo "(no table: timed out or failed)"; tail -5 "$d.txt"; }
+  done
+done
 files=()
 for v in "$@"; do
   name="${v%%:*}"

@@ -3,7 +3,6 @@
 #include "lf/core/threads.h"
 
 #include <dlfcn.h>
-#include <fmt/format.h>
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -40,10 +39,6 @@ int initial_intra_op() {
 }
 
 }  // namespace
-
-std::string CpuThreads::describe() const {
-  return blas > 0 ? fmt::format("intra-op {}, OpenBLAS {}", intra_op, blas) : fmt::format("intra-op {}", intra_op);
-}
 
 CpuThreads plan_cpu_threads(int cores, ProductPool products, bool has_blas) {
   LF_CHECK(cores >= 1, "threads: got {}, expected at least 1", cores);

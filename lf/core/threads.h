@@ -11,7 +11,6 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
 
 namespace lf {
 
@@ -25,7 +24,6 @@ enum class ProductPool {
 struct CpuThreads {
   int intra_op = 1;
   int blas = 0;
-  std::string describe() const;  ///< "intra-op 1, OpenBLAS 2"
 };
 
 /// The split for `cores` threads (>= 1) when `products` runs the products and OpenBLAS is present

@@ -10,10 +10,10 @@
 #include <set>
 #include <tuple>
 
-#include "lf/core/threads.h"
 #include "lf/core/error.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
+#include "lf/core/threads.h"
 #include "lf/core/timer.h"
 #include "lf/experiment/config_json.h"
 #include "lf/experiment/pipeline.h"
@@ -58,7 +58,10 @@ void GenerateConfig::visit_fields(FieldVisitor& v) {
   v.field("seed", seed, {"seed of the initial noise", Range{0, 9.0e15}});
   v.field("noise", noise, {"optional NPY with the initial noise x_T (N, T, 524); overrides seed"});
   v.field("device", device, {"cpu, cuda or cuda:N"});
-  v.field("threads", threads, {"CPU threads for the matrix products (0 = the machine's cores); the other pool gets 1 (docs/benchmarks.md \"The CPU's two thread pools\")", Range{0, 1024}});
+  v.field("threads", threads,
+          {"CPU threads for the matrix products (0 = the machine's cores); the other thread pool gets 1 "
+           "(docs/benchmarks.md \"The CPU's two thread pools and its allocator\")",
+           Range{0, 1024}});
 }
 
 void LongTakeConfig::visit_fields(FieldVisitor& v) {

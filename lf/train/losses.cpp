@@ -210,7 +210,7 @@ torch::Tensor penetration_loss(const torch::Tensor& pred_joints, const torch::Te
   {
     torch::NoGradGuard no_grad;
     auto tj = tgt_joints.detach();
-    apart = std::get<0>(motion::capsule_gaps(tj.select(2, 0), tj.select(2, 1), caps).flatten(-2).min(-1)) >= 0;
+    apart = motion::penetration(tj.select(2, 0), tj.select(2, 1), caps).colliding.logical_not();
   }
   // Frames where the target overlaps count as 0 but stay in the per-sample mean over valid frames.
   return over_batch(per_sample(l * apart.to(l.options()), mask.to(l.options())), tmask.to(l.options()), totals);

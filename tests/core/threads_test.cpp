@@ -17,8 +17,6 @@ TEST(CpuThreads, ThePoolThatRunsTheProductsGetsTheCoresAndTheOtherOne) {
   const auto wheel = lf::plan_cpu_threads(8, lf::ProductPool::kBlas, false);  // MKL on the OpenMP pool
   EXPECT_EQ(wheel.intra_op, 8);
   EXPECT_EQ(wheel.blas, 0);
-  EXPECT_EQ(exact.describe(), "intra-op 1, OpenBLAS 8");
-  EXPECT_EQ(wheel.describe(), "intra-op 8");
   EXPECT_THROW(lf::plan_cpu_threads(0, lf::ProductPool::kBlas, true), lf::Error);
   EXPECT_THROW(lf::set_cpu_threads(-1, lf::ProductPool::kBlas), lf::Error);
 }

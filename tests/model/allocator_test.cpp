@@ -13,6 +13,12 @@
 
 namespace {
 
+/// Whether this run's environment chose the allocator's settings itself (the tests then skip).
+bool environment_sets_allocator() {
+  return std::getenv("LF_MALLOC") || std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_") ||
+         std::getenv("MALLOC_TRIM_THRESHOLD_");
+}
+
 int64_t minor_faults() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -23,8 +29,7 @@ TEST(CpuAllocator, TheSettingsAreAppliedUnlessTheUserSetsGlibcsOwn) {
 #if !defined(__GLIBC__)
   GTEST_SKIP() << "not glibc";
 #else
-  if (std::getenv("LF_MALLOC") || std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_"))
-    GTEST_SKIP() << "the environment sets the allocator";
+  if (environment_sets_allocator()) GTEST_SKIP() << "the environment sets the allocator";
   const auto r = lf::tune_cpu_allocator();
   EXPECT_TRUE(r.applied);
   EXPECT_EQ(r.mmap_threshold, lf::kMmapThresholdBytes);
@@ -40,8 +45,7 @@ TEST(CpuAllocator, TheSettingsAreAppliedUnlessTheUserSetsGlibcsOwn) {
 }
 
 TEST(CpuAllocator, DenoiserCallsReuseFreedMemory) {
-  if (std::getenv("LF_MALLOC") || std::getenv("GLIBC_TUNABLES") || std::getenv("MALLOC_MMAP_THRESHOLD_"))
-    GTEST_SKIP() << "the environment sets the allocator";
+  if (environment_sets_allocator()) GTEST_SKIP() << "the environment sets the allocator";
   // configs/model/builtin.yaml's denoiser sizes, 150 frames, the CFG batch of one sample.
   auto c = lf::model::ModelConfig::golden_tiny();
   c.num_layers = 3;
