@@ -236,7 +236,7 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
   diffusion::SampleOptions opt;
   const auto sched = diffusion::sampling_schedule(cfg_.diffusion);
   std::unique_ptr<guidance::GuidanceChain> chain;
-  if (!targets.empty() || !constraints.empty()) {
+  if (guidance::chain_acts(cfg_.guidance, !targets.empty(), !constraints.empty())) {
     std::vector<guidance::Trajectory> per_sample;
     for (int64_t k = 0; k < n; ++k)
       for (const auto& t : targets) per_sample.push_back(t.trajectory);
@@ -245,10 +245,12 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
       gc.adapter.enabled = false;
       r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
     }
-    if (gc.adapter.enabled && gc.adapter.steer_weight > 0 && !targets.empty() &&
-        (!gc.pace.enabled || gc.pace.steer_iters == 0))
-      r.notes.push_back("guidance.adapter.steer_weight ignored: the Pace Controller does not steer x_t "
-                        "(guidance.pace.enabled false or guidance.pace.steer_iters 0)");
+    const bool pace_steers = !targets.empty() && gc.pace.enabled && gc.pace.steer_iters > 0;
+    const bool feet_steer = gc.feet.enabled && gc.feet.iters > 0;
+    if (gc.adapter.enabled && gc.adapter.steer_weight > 0 && (!targets.empty() || gc.adapter.text_only) &&
+        !pace_steers && !feet_steer)
+      r.notes.push_back("guidance.adapter.steer_weight ignored: nothing steers x_t (the Pace Controller needs a "
+                        "trajectory and guidance.pace.steer_iters > 0; the feet term guidance.feet.enabled)");
     chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, *norm_, sched.timestep_map,
                                                       cfg_.diffusion.diffusion_steps, seed + 1, constraints);
     opt.hooks.push_back(chain.get());

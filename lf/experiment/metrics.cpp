@@ -238,7 +238,8 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
   int64_t replaced = 0, optimised = 0, runs = 0, coll_before = 0, coll_after = 0;
   double first_err = -1, last_err = -1;
   bool any_pace = false, any_adapter = false, any_constraints = false;
-  int64_t c_runs = 0;
+  int64_t c_runs = 0, f_steps = 0;
+  double f_first = -1, f_last = -1;
   double c_first = -1, c_last = -1;
   for (const auto& s : steps) {
     io::Json r = io::Json::object();
@@ -262,6 +263,12 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
       optimised += s.optimised;
       if (first_err < 0) first_err = s.traj_err_before_m;
       last_err = s.optimised ? s.traj_err_after_m : s.traj_err_before_m;
+    } else if (s.term == "feet") {
+      r.set("slide_before_m2", s.steer_loss_before);  // summed squared horizontal steps of planted feet
+      r.set("slide_after_m2", s.steer_loss_after);
+      ++f_steps;
+      if (f_first < 0) f_first = s.steer_loss_before;
+      f_last = s.steer_loss_after;
     } else if (s.term == "constraints") {
       any_constraints = true;
       r.set("contact_error_before_m", s.loss_before);
@@ -296,6 +303,13 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
     c.set("contact_error_first_m", c_first);
     c.set("contact_error_last_m", c_last);
     out.set("constraints", c);
+  }
+  if (f_steps > 0) {
+    io::Json f = io::Json::object();
+    f.set("steered_steps", f_steps);
+    f.set("slide_first_m2", f_first);
+    f.set("slide_last_m2", f_last);
+    out.set("feet", f);
   }
   if (any_adapter) {
     io::Json a = io::Json::object();

@@ -5,6 +5,7 @@ lf_add_library(guidance
     config.cpp
     constraint_io.cpp
     constraints.cpp
+    feet.cpp
     group.cpp
     ksa_losses.cpp
     ksa_objective.cpp

@@ -31,6 +31,11 @@ PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std:
   return t;
 }
 
+bool chain_acts(const GuidanceConfig& cfg, bool has_trajectories, bool has_constraints) {
+  return (has_trajectories && (cfg.pace.enabled || cfg.adapter.enabled)) || (has_constraints && cfg.constraints.enabled) ||
+         (cfg.adapter.enabled && cfg.adapter.text_only) || (cfg.feet.enabled && cfg.feet.iters > 0);
+}
+
 GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
                              const lf::motion::Normalizer& normalizer, const std::vector<int64_t>& timestep_map,
                              int64_t diffusion_steps, uint64_t seed, const Constraints& constraints) {
@@ -40,6 +45,23 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
                                              timestep_map, diffusion_steps, seed);
     terms_.push_back(pace_.get());
   }
+  if (cfg.feet.enabled) {
+    feet_ = std::make_unique<FootPlant>(cfg.feet, normalizer, timestep_map, diffusion_steps);
+    terms_.push_back(feet_.get());
+    if (pace_ && cfg.pace.steer_iters > 0 && cfg.feet.pace_weight > 0) {  // its loss in the Pace Controller's passes
+      const auto in_both = window_steps(cfg.feet.window, cfg.feet.window_unit, timestep_map, diffusion_steps);
+      auto shared = pace_->steer_steps();
+      for (size_t k = 0; k < shared.size(); ++k) shared[k] = shared[k] && in_both[k];
+      const FootPlant* f = feet_.get();
+      const double w = cfg.feet.pace_weight;
+      const int64_t* k = &step_;  // the chain's current step: the slide joins only inside feet.window
+      pace_->add_steer_loss([f, w, k, in_both](const torch::Tensor& x0) {
+        const bool in = *k >= 0 && *k < static_cast<int64_t>(in_both.size()) && in_both[static_cast<size_t>(*k)];
+        return in ? w * f->slide(x0) : torch::zeros({x0.size(0)}, x0.options());
+      });
+      feet_->skip_steps(shared);
+    }
+  }
   if (cfg.constraints.enabled && !constraints.empty()) {
     const auto leaders = leader_persons(cfg.pace.leader);
     const int64_t leader = pace_ && leaders.size() == 1 ? leaders.front() : -1;
@@ -47,22 +69,27 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
                                                     diffusion_steps, leader);
     terms_.push_back(constraints_.get());
   }
-  if (cfg.adapter.enabled && guided) {
+  if (cfg.adapter.enabled && (guided || cfg.adapter.text_only)) {
     auto leaders = leader_persons(cfg.pace.leader);
     LF_CHECK(leaders.size() == 1, "adapter.enabled: the adapter needs one leader and one follower, got pace.leader "
                                   "\"{}\"; set pace.leader to 1 or 2 or disable the adapter",
              cfg.pace.leader);
     adapter_ = std::make_unique<Adapter>(cfg.adapter, leaders.front(), normalizer, timestep_map, diffusion_steps);
     terms_.push_back(adapter_.get());
-    if (pace_ && cfg.adapter.steer_weight > 0) {  // the follower steered in the Pace Controller's passes
+    if (cfg.adapter.steer_weight > 0) {  // the follower steered in the Pace Controller's passes, else the feet term's
       const Adapter* a = adapter_.get();
       const double w = cfg.adapter.steer_weight;
-      pace_->add_steer_loss([a, w](const torch::Tensor& x0) { return w * a->steer_loss(x0); });
+      auto term = [a, w](const torch::Tensor& x0) { return w * a->steer_loss(x0); };
+      if (pace_ && cfg.pace.steer_iters > 0)
+        pace_->add_steer_loss(term);
+      else if (feet_)
+        feet_->add_steer_loss(term);
     }
   }
 }
 
 void GuidanceChain::before_model(lf::diffusion::StepState& s) {
+  step_ = s.k;
   for (auto* h : terms_) h->before_model(s);
 }
 
@@ -73,6 +100,7 @@ void GuidanceChain::after_model(lf::diffusion::StepState& s) {
 std::vector<StepStats> GuidanceChain::stats() const {
   std::vector<StepStats> all;
   if (pace_) all = pace_->stats();
+  if (feet_) all.insert(all.end(), feet_->stats().begin(), feet_->stats().end());
   if (constraints_) all.insert(all.end(), constraints_->stats().begin(), constraints_->stats().end());
   if (adapter_) all.insert(all.end(), adapter_->stats().begin(), adapter_->stats().end());
   std::stable_sort(all.begin(), all.end(),

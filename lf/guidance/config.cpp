@@ -184,6 +184,9 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
            "where x_t is steered (pace.steer_iters > 0) the network also moves the follower out of the leader, with "
            "its own steps and in the same gradient pass (0 = off)",
            lf::Range{0, 1000}});
+  v.field("text_only", text_only,
+          {"also run when no trajectory is given (text only), with the person pace.leader names as the leader: the "
+           "follower is kept out of its partner as in guided generation (false: text only is InterGen's sampler)"});
   v.group("capsules", capsules, "body capsules of the collision test");
 }
 
@@ -226,10 +229,45 @@ void ConstraintConfig::validate() const {
            "min_step >= 0");
 }
 
+void FeetConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("enabled", enabled,
+          {"steer x_t through the network so that feet touching the floor in the predicted x0 do not slide (text only "
+           "or guided; the network moves the body, nothing is stamped on x0)"});
+  v.field("persons", persons, {"whose feet", {}, {"both", "1", "2"}});
+  v.field("window", window, {"steered steps {hi, lo} (window_unit); [0, 0] = the last step",
+                             lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("window_unit", window_unit, {"unit of window", {}, {"fraction", "step"}});
+  v.field("num_steps", num_steps, {"steered steps, evenly spread over window (0 = every step of it)",
+                                   lf::Range{0, static_cast<double>(kMaxStepIndex)}});
+  v.field("iters", iters, {"gradient steps through the network per steered step, each one extra forward and backward "
+                           "pass", lf::Range{0, 100}});
+  v.field("rate", rate, {"fraction of the slide a step removes to first order (a Polyak step per sample)", lf::Range{0, 1}});
+  v.field("max_step", max_step, {"cap of a step: RMS change per x_t entry in normalised units (0 = no cap)",
+                                 lf::Range{0, 100}});
+  v.field("contact_height", contact_height,
+          {"a foot joint below this height (m) in two frames in a row is planted (foot skating's test: 0.05)",
+           lf::Range{0, 1}});
+  v.field("pace_weight", pace_weight,
+          {"at a step where the Pace Controller also steers x_t (guided), the slide times this weight joins the root "
+           "loss (m²) in the Pace Controller's gradient passes, so the step costs no extra pass; 0 = the feet term "
+           "steers there with passes of its own, after the Pace Controller's", lf::Range{0, 1e6}});
+}
+
+void FeetConfig::validate() const {
+  check_choice("feet.persons", persons, {"both", "1", "2"});
+  check_choice("feet.window_unit", window_unit, {"fraction", "step"});
+  check_window("feet", window, window_unit);
+  LF_CHECK(num_steps >= 0 && iters >= 0 && rate >= 0 && rate <= 1 && max_step >= 0 && contact_height >= 0 &&
+               pace_weight >= 0,
+           "feet: num_steps ({}), iters ({}), max_step ({}), contact_height ({}) and pace_weight ({}) must be >= 0 and "
+           "rate ({}) in [0, 1]", num_steps, iters, max_step, contact_height, pace_weight, rate);
+}
+
 void GuidanceConfig::visit_fields(lf::FieldVisitor& v) {
   v.group("pace", pace, "Pace Controller (leader)");
   v.group("adapter", adapter, "Kinematic Synchronization Adapter (follower)");
   v.group("constraints", constraints, "joint contact plans and keep-out zones (used with a plan or zones)");
+  v.group("feet", feet, "foot-plant steering (off by default)");
 }
 
 std::vector<bool> window_steps(const std::vector<double>& window, const std::string& window_unit,

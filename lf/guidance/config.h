@@ -78,6 +78,7 @@ struct AdapterConfig : lf::Config {
   bool skip_clear = true;                  ///< read whether anything collides (one host read per run) and skip a clear pass
   bool edit = true;                        ///< edit the follower's x0 at num_steps steps of window (false: steering only)
   double steer_weight = 0;                 ///< weight of the follower's hinges in the Pace Controller's steering loss (0 = off)
+  bool text_only = false;                  ///< also run without a trajectory: the follower is the person pace.leader does not name
   motion::CapsuleConfig capsules;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
@@ -100,10 +101,29 @@ struct ConstraintConfig : lf::Config {
   void validate() const override;
 };
 
+/// The foot-plant term (lf/guidance/feet.h): x_t steered through the network so that planted feet
+/// do not slide. Off by default (InterGen's sampler); runs text only as well as guided.
+struct FeetConfig : lf::Config {
+  bool enabled = false;
+  std::string persons = "both";            ///< "both" | "1" | "2": whose feet
+  std::vector<double> window{0.0, 0.0};    ///< {hi, lo} (window_unit): the steered steps; {0, 0}: the last
+  std::string window_unit = "fraction";    ///< "fraction" | "step"
+  int64_t num_steps = 0;                   ///< steered steps, evenly spread over window (0 = all of its steps)
+  int64_t iters = 4;                       ///< gradient steps through the network per steered step
+  double rate = 1.0;                       ///< fraction of the slide each step removes to first order (Polyak step)
+  double max_step = 0.05;                  ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
+  double contact_height = 0.05;            ///< a foot joint below this (m) in two frames in a row is planted
+  double pace_weight = 100;                ///< where the Pace Controller steers the same step: the slide × this joins
+                                           ///< its loss, in its passes (0 = the term's own passes there too)
+  void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+};
+
 struct GuidanceConfig : lf::Config {
   PaceControllerConfig pace;
   AdapterConfig adapter;
   ConstraintConfig constraints;
+  FeetConfig feet;
   void visit_fields(lf::FieldVisitor& v) override;
 };
 

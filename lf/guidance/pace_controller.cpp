@@ -115,6 +115,10 @@ torch::Tensor pace_loss_grad(const torch::Tensor& root, const torch::Tensor& off
   return 2 * ((root + off - tgt) * mask) * mask;
 }
 
+std::vector<bool> PaceController::steer_steps() const {
+  return cfg_.steer_iters > 0 ? in_steer_ : std::vector<bool>(in_steer_.size(), false);
+}
+
 void PaceController::before_model(lf::diffusion::StepState& s) {
   const bool steer_here = cfg_.steer_iters > 0 && s.k >= 0 && s.k < static_cast<int64_t>(in_steer_.size()) &&
                           in_steer_[static_cast<size_t>(s.k)];

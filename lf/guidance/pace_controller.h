@@ -65,6 +65,8 @@ class PaceController : public lf::diffusion::StepHook {
     pending_.clear();
   }
   const std::vector<bool>& window() const { return in_window_; }  ///< by respaced k
+  /// By respaced k: the steps where x_t is steered (all false with steer_iters 0).
+  std::vector<bool> steer_steps() const;
   /// Adds a term to the steering loss (root error, m²): x0 (B, T, 524) normalised -> (B,),
   /// differentiable; taken through the network in the same pass (the adapter's steer_loss).
   void add_steer_loss(X0Loss loss) { extra_steer_losses_.push_back(std::move(loss)); }

@@ -52,7 +52,7 @@ TEST(Cli, APlanAndAZoneAreMetOnTheTinyModelAndNotWithoutTheTerm) {
   EXPECT_LE(inside(m_on), 0.25 * inside(m_off));
   EXPECT_EQ(m_on.at("constraints").at("plan").at("rows").as_array().size(), 2u);
   EXPECT_EQ(m_on.at("guidance").at("constraints").at("runs").as_int(), 50);  // every step of DDIM-50
-  EXPECT_FALSE(m_off.at("guidance").contains("constraints"));
+  EXPECT_FALSE(m_off.contains("guidance"));  // the term off and no path: no guidance chain at all
   // A plan index beyond the file: one line naming the file, exit 2, nothing written.
   RunResult bad = run(tiny_generate("--plan " + plan + " --plan-index 5", tmp.file("bad")));
   EXPECT_EQ(bad.code, 2);

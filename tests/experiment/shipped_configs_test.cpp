@@ -47,6 +47,7 @@ const std::map<std::string, Make>& config_kinds() {
       {"configs/train/builtin.yaml", make<train::TrainConfig>()},
       {"configs/train/tiny_cmu.yaml", make<train::TrainConfig>()},
       {"configs/eval/heldout_builtin.yaml", make<experiment::HeldoutConfig>()},
+      {"configs/eval/heldout_builtin_planted.yaml", make<experiment::HeldoutConfig>()},
       {"configs/eval/interhuman.yaml", make<experiment::EvalConfig>()},
       {"configs/data/lf_mocap.yaml", make<data::MocapSetConfig>()},
       {"configs/data/sbu_smpl22.yaml", make<data::SbuMapConfig>()},

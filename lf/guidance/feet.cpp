@@ -1,0 +1,92 @@
+#include "lf/guidance/feet.h"
+
+#include "lf/core/error.h"
+#include "lf/guidance/steer.h"
+#include "lf/motion/features.h"
+#include "lf/motion/skeleton.h"
+
+namespace lf::guidance {
+namespace {
+constexpr int64_t kUp = 1;  ///< the y axis
+}  // namespace
+
+torch::Tensor foot_slide_loss(const torch::Tensor& joints, double contact_height) {
+  LF_CHECK(joints.dim() == 4 && joints.size(2) == lf::motion::kNumJoints && joints.size(3) == 3 && joints.size(1) >= 2,
+           "foot_slide_loss: joints must be (B, T >= 2, 22, 3), got {}", lf::detail::shape_str(joints.sizes().vec()));
+  const int64_t T = joints.size(1);
+  auto idx = torch::tensor({static_cast<int64_t>(lf::motion::kFootLeft[1]), static_cast<int64_t>(lf::motion::kFootRight[1])},
+                           torch::TensorOptions().dtype(torch::kLong).device(joints.device()));
+  auto feet = joints.index_select(2, idx);                                          // (B, T, 2, 3)
+  auto y = feet.select(3, kUp).detach();                                            // (B, T, 2)
+  auto low = y < contact_height;
+  auto planted = low.narrow(1, 0, T - 1).logical_and(low.narrow(1, 1, T - 1)).to(joints.scalar_type());  // (B, T-1, 2)
+  auto step = feet.narrow(1, 1, T - 1) - feet.narrow(1, 0, T - 1);                  // (B, T-1, 2, 3)
+  auto horizontal = step.select(3, 0).pow(2) + step.select(3, 2).pow(2);            // (B, T-1, 2)
+  return (planted * horizontal).sum({1, 2});                                        // (B,)
+}
+
+FootPlant::FootPlant(FeetConfig cfg, lf::motion::Normalizer normalizer, const std::vector<int64_t>& timestep_map,
+                     int64_t diffusion_steps)
+    : cfg_(std::move(cfg)), norm_(std::move(normalizer)) {
+  cfg_.validate();
+  in_.assign(timestep_map.size(), false);
+  steps_ = spread_steps(window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps), cfg_.num_steps);
+  for (int64_t k : steps_) in_[static_cast<size_t>(k)] = true;
+  if (cfg_.persons == "both")
+    persons_ = {0, 1};
+  else
+    persons_ = {cfg_.persons == "1" ? int64_t{0} : int64_t{1}};
+}
+
+torch::Tensor FootPlant::loss(const torch::Tensor& x0) const {
+  auto l = slide(x0);
+  for (const auto& extra : extra_) l = l + extra(x0);
+  return l;
+}
+
+torch::Tensor FootPlant::slide(const torch::Tensor& x0) const {
+  LF_CHECK(x0.dim() == 3 && x0.size(2) == lf::motion::kPairDim, "feet: x0 must be (B, T, 524), got {}",
+           lf::detail::shape_str(x0.sizes().vec()));
+  if (!device_ || *device_ != x0.device()) {
+    norm_d_ = norm_.to(x0.device());
+    device_ = x0.device();
+  }
+  torch::Tensor l;
+  for (int64_t p : persons_) {
+    auto j = lf::motion::positions(norm_d_->denormalize(x0.narrow(-1, p * lf::motion::kFeatDim, lf::motion::kFeatDim)));  // (B, T, 22, 3)
+    auto lp = foot_slide_loss(j, cfg_.contact_height);                                                                    // (B,)
+    l = l.defined() ? l + lp : lp;
+  }
+  return l;
+}
+
+void FootPlant::skip_steps(const std::vector<bool>& skip) {
+  LF_CHECK(skip.size() == in_.size(), "feet: skip_steps got {} steps, expected {}", skip.size(), in_.size());
+  for (size_t k = 0; k < in_.size(); ++k) in_[k] = in_[k] && !skip[k];
+}
+
+void FootPlant::before_model(lf::diffusion::StepState& s) {
+  if (s.k < 0 || s.k >= static_cast<int64_t>(in_.size()) || !in_[static_cast<size_t>(s.k)] || cfg_.iters == 0) return;
+  LF_CHECK(s.denoise != nullptr && static_cast<bool>(*s.denoise),
+           "feet: the sampler gave the hook no differentiable denoiser (StepState::denoise)");
+  auto t = torch::full({s.x_t.size(0)}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));
+  auto r = steer_through_network(*s.denoise, s.x_t, t, [this](const torch::Tensor& x0) { return loss(x0); }, cfg_.rate,
+                                 cfg_.iters, cfg_.max_step);
+  s.x_t = r.x_t.to(s.x_t.scalar_type());
+  StepStats st;
+  st.term = "feet";
+  st.iteration = s.iteration;
+  st.k = s.k;
+  st.t = s.t;
+  st.steered = true;
+  st.steer_loss_before = r.loss_before;
+  stats_.push_back(st);
+}
+
+void FootPlant::after_model(lf::diffusion::StepState& s) {
+  if (stats_.empty() || stats_.back().iteration != s.iteration) return;
+  torch::NoGradGuard no_grad;
+  stats_.back().steer_loss_after = loss(s.x0).sum().item<double>();
+}
+
+}  // namespace lf::guidance

@@ -1,0 +1,153 @@
+// Tests of the foot-plant term (lf/guidance/feet.h): the slide loss counts exactly the horizontal
+// steps of feet below the contact height in two frames in a row, its gradient is exact and never
+// vertical, the hook steers only those channels and removes the slide, and a bad config is one
+// error naming its field.
+#include <gtest/gtest.h>
+#include <torch/torch.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "lf/core/error.h"
+#include "lf/core/random.h"
+#include "lf/guidance/chain.h"
+#include "lf/guidance/feet.h"
+#include "lf/motion/features.h"
+#include "lf/motion/skeleton.h"
+#include "tests/support/testing.h"
+
+namespace lf::guidance {
+namespace {
+
+constexpr int64_t kLeft = motion::kFootLeft[1], kRight = motion::kFootRight[1];
+constexpr double kContact = 0.05;
+
+/// fn() throws an lf::Error whose message names `what`.
+template <class Fn>
+void expect_error_naming(Fn fn, const std::string& what) {
+  try {
+    fn();
+    ADD_FAILURE() << "no error; expected one naming " << what;
+  } catch (const lf::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+  }
+}
+
+TEST(FootSlide, CountsTheHorizontalStepsOfFeetPlantedInBothFrames) {
+  auto j = torch::zeros({1, 4, motion::kNumJoints, 3}, torch::kFloat64);  // (B, T, 22, 3)
+  // Left foot: x 0, 0.1, 0.3, 0.6; heights 0.01, 0.02, 0.2 (lifted), 0.01 -> only the step 0 -> 1 counts.
+  const double lx[] = {0, 0.1, 0.3, 0.6}, ly[] = {0.01, 0.02, 0.2, 0.01};
+  // Right foot on the floor throughout: z 0, 0.2, 0.2, 0.5, and a vertical move that must not count.
+  const double rz[] = {0, 0.2, 0.2, 0.5}, ry[] = {0, 0.04, 0, 0.04};
+  for (int t = 0; t < 4; ++t) {
+    j[0][t][kLeft][0] = lx[t];
+    j[0][t][kLeft][1] = ly[t];
+    j[0][t][kRight][2] = rz[t];
+    j[0][t][kRight][1] = ry[t];
+    j[0][t][0][0] = 5.0 * t;  // the pelvis moves: not a foot
+  }
+  auto l = foot_slide_loss(j, kContact);
+  ASSERT_EQ(l.sizes(), (std::vector<int64_t>{1}));
+  EXPECT_NEAR(l.item<double>(), 0.1 * 0.1 + (0.2 * 0.2 + 0 + 0.3 * 0.3), 1e-12);
+  // A higher contact height takes the lifted frame in too: + 0.2² + 0.3² of the left foot.
+  EXPECT_NEAR(foot_slide_loss(j, 0.25).item<double>(), 0.01 + 0.04 + 0.09 + 0.04 + 0.09, 1e-12);
+  EXPECT_THROW(foot_slide_loss(j.squeeze(0), kContact), lf::Error);  // (T, 22, 3): not a batch
+}
+
+TEST(FootSlide, ItsGradientIsExactAndNeverLiftsAFoot) {
+  auto gen = lf::make_generator(3);
+  auto j = (0.03 * lf::randn({2, 6, motion::kNumJoints, 3}, gen)).to(torch::kFloat64);  // feet near the floor
+  j.select(3, 1).abs_();
+  j.requires_grad_(true);
+  auto l = foot_slide_loss(j, kContact);
+  auto g = torch::autograd::grad({l.sum()}, {j})[0];
+  EXPECT_EQ(g.select(3, 1).abs().max().item<double>(), 0.0);  // the contact test is not differentiated
+  EXPECT_GT(g.abs().max().item<double>(), 0.0);
+  const double h = 1e-6;
+  for (auto [b, t, k, c] : std::vector<std::array<int64_t, 4>>{{0, 2, kLeft, 0}, {1, 3, kRight, 2}, {1, 0, kLeft, 2}}) {
+    auto jp = j.detach().clone(), jm = j.detach().clone();
+    jp[b][t][k][c] += h;
+    jm[b][t][k][c] -= h;
+    const double fd = (foot_slide_loss(jp, kContact).sum().item<double>() - foot_slide_loss(jm, kContact).sum().item<double>()) / (2 * h);
+    EXPECT_NEAR(g[b][t][k][c].item<double>(), fd, 1e-6) << "b " << b << " t " << t << " joint " << k << " axis " << c;
+  }
+}
+
+// On an identity denoiser and normaliser the hook's step is the loss's own gradient: it moves only
+// the planted feet's x and z channels of the steered person. A planted foot that jumps by d between
+// two frames has slide d² and gradient 2d (-1 at the first, +1 at the second): the Polyak step
+// (rate 1) moves both by d/4 toward each other, which leaves steps d/4, d/2, d/4, i.e. 3/8 of the slide.
+TEST(FootPlant, SteersOnlyThePlantedFeetsHorizontalChannelsAndRemovesTheSlide) {
+  const int64_t T = 8;
+  auto x = torch::zeros({1, T, motion::kPairDim});                    // (B, T, 524)
+  auto feat = x.narrow(-1, 0, motion::kFeatDim);                       // person 1
+  const double d = 0.05;
+  for (int64_t t = 4; t < T; ++t) feat[0][t][kLeft * 3 + 0] = d;      // a planted foot that jumps at frame 3 -> 4
+  x.narrow(-1, motion::kFeatDim, motion::kFeatDim)[0].select(1, kRight * 3 + 2).copy_(torch::arange(T) * 0.03);  // person 2 too
+  FeetConfig cfg;
+  cfg.enabled = true;
+  cfg.persons = "1";
+  cfg.window = {1, 0};
+  cfg.max_step = 0;
+  cfg.iters = 1;
+  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  const std::vector<int64_t> map{0, 500};
+  FootPlant hook(cfg, norm, map, 1000);
+  diffusion::DenoiseFn id = [](const torch::Tensor& xt, const torch::Tensor&) { return xt; };
+  diffusion::StepState s;
+  s.k = 1;
+  s.t = 500;
+  s.x_t = x.clone();
+  s.denoise = &id;
+  const double before = hook.loss(x).item<double>();
+  hook.before_model(s);
+  const double after = hook.loss(s.x_t).item<double>();
+  EXPECT_NEAR(before, d * d, 1e-7);
+  EXPECT_NEAR(after / before, 3.0 / 8.0, 1e-4);
+  auto moved = (s.x_t - x).abs().sum(std::vector<int64_t>{0, 1}) > 0;                     // (524) channels that changed
+  EXPECT_TRUE(moved[kLeft * 3 + 0].item<bool>());
+  EXPECT_EQ(moved.sum().item<int64_t>(), 1);                           // not person 2, not y, not z
+  ASSERT_EQ(hook.stats().size(), 1u);
+  EXPECT_NEAR(hook.stats()[0].steer_loss_before, before, 1e-7);
+  // Outside the window nothing happens.
+  FeetConfig last = cfg;
+  last.window = {0, 0};
+  FootPlant late(last, norm, map, 1000);
+  diffusion::StepState s2 = s;
+  s2.x_t = x.clone();
+  late.before_model(s2);
+  EXPECT_TRUE(torch::equal(s2.x_t, x));
+  EXPECT_TRUE(late.stats().empty());
+}
+
+TEST(FootPlant, ABadSettingIsOneErrorNamingItsField) {
+  FeetConfig cfg;
+  cfg.persons = "3";
+  expect_error_naming([&] { cfg.validate(); }, "feet.persons");
+  cfg.persons = "both";
+  cfg.rate = 2;
+  expect_error_naming([&] { cfg.validate(); }, "rate");
+  cfg.rate = 1;
+  cfg.window = {0, 0.5};
+  expect_error_naming([&] { cfg.validate(); }, "feet.window");
+}
+
+// With every text-only term off a text-only generation builds no chain (InterGen's sampler); the
+// feet term or the text-only adapter make it act.
+TEST(GuidanceChainActs, TextOnlyActsOnlyWithATextOnlyTerm) {
+  GuidanceConfig g;
+  EXPECT_FALSE(chain_acts(g, false, false));
+  EXPECT_TRUE(chain_acts(g, true, false));
+  EXPECT_TRUE(chain_acts(g, false, true));
+  g.feet.enabled = true;
+  EXPECT_TRUE(chain_acts(g, false, false));
+  g.feet.enabled = false;
+  g.adapter.text_only = true;
+  EXPECT_TRUE(chain_acts(g, false, false));
+  g.adapter.enabled = false;
+  EXPECT_FALSE(chain_acts(g, false, false));
+}
+
+}  // namespace
+}  // namespace lf::guidance
