@@ -54,6 +54,10 @@ TEST(BuiltinFeet, TextOnlyTheFeetTermHalvesTheSlideAtTheSamePaceWithTheBodyWhole
     return s.term == "feet" && s.steered && s.steer_loss_after < s.steer_loss_before;
   });
   EXPECT_EQ(steered, 1);  // the last step, leaving less slide than it found
+  const auto& feet = rn.metrics.at("guidance").at("feet");  // report.json's totals say the same
+  EXPECT_EQ(feet.at("steered_steps").as_int(), 1);
+  EXPECT_LT(feet.at("slide_last_m2").as_number(), 0.5 * feet.at("slide_first_m2").as_number());
+  EXPECT_FALSE(rn.metrics.at("guidance").contains("adapter"));  // not an adapter run
 }
 
 TEST(BuiltinFeet, GuidedInThePaceControllersPassesTheLeaderAndFollowerSlideLess) {
@@ -85,6 +89,7 @@ TEST(BuiltinFeet, WithoutAPathTheAdapterKeepsAFaceToFacePairApart) {
   auto on = test::builtin_config({text, "guidance.adapter.text_only=true"});
   // configs/eval/heldout_builtin_planted.yaml's sampler: a smoother offset and the feet planted.
   auto planted = test::builtin_config({text, "guidance.adapter.text_only=true", "guidance.adapter.smooth_sigma=30",
+                                       "guidance.adapter.iters=30", "guidance.adapter.num_steps=3",
                                        "guidance.feet.enabled=true"});
   const auto mo = generate(off).metrics, mn = generate(on).metrics, mp = generate(planted).metrics;
   std::printf("[feet] face to face, text only: penetration %.0f -> %.0f (planted %.0f) of %.0f frames, follower "
