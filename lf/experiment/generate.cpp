@@ -245,14 +245,11 @@ GenerateResult GenerationSession::run(const std::vector<std::string>& texts, con
       gc.adapter.enabled = false;
       r.notes.push_back("guidance.adapter skipped: leader \"both\" leaves no follower");
     }
-    const bool pace_steers = !targets.empty() && gc.pace.enabled && gc.pace.steer_iters > 0;
-    const bool feet_steer = gc.feet.enabled && gc.feet.iters > 0;
-    if (gc.adapter.enabled && gc.adapter.steer_weight > 0 && (!targets.empty() || gc.adapter.text_only) &&
-        !pace_steers && !feet_steer)
-      r.notes.push_back("guidance.adapter.steer_weight ignored: nothing steers x_t (the Pace Controller needs a "
-                        "trajectory and guidance.pace.steer_iters > 0; the feet term guidance.feet.enabled)");
     chain = std::make_unique<guidance::GuidanceChain>(gc, per_sample, n, *norm_, sched.timestep_map,
                                                       cfg_.diffusion.diffusion_steps, seed + 1, constraints);
+    if (chain->steer_weight_unused())
+      r.notes.push_back("guidance.adapter.steer_weight ignored: nothing steers x_t (the Pace Controller needs a "
+                        "trajectory and guidance.pace.steer_iters > 0; the feet term guidance.feet.enabled)");
     opt.hooks.push_back(chain.get());
   }
   for (auto* h : extras.hooks) opt.hooks.push_back(h);

@@ -264,7 +264,7 @@ io::Json guidance_stats_json(const std::vector<guidance::StepStats>& steps) {
       if (first_err < 0) first_err = s.traj_err_before_m;
       last_err = s.optimised ? s.traj_err_after_m : s.traj_err_before_m;
     } else if (s.term == "feet") {
-      r.set("slide_before_m2", s.steer_loss_before);  // summed squared horizontal steps of planted feet
+      r.set("slide_before_m2", s.steer_loss_before);  // the feet term's steering loss (FootPlant::loss)
       r.set("slide_after_m2", s.steer_loss_after);
       ++f_steps;
       if (f_first < 0) f_first = s.steer_loss_before;

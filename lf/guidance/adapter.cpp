@@ -186,11 +186,7 @@ void Adapter::after_model(lf::diffusion::StepState& s) {
   if (!cfg_.edit) return;
   if (std::find(steps_.begin(), steps_.end(), s.k) == steps_.end()) return;
   const bool edit_velocity = cfg_.edit_velocity == "every" || s.k == 0;
-  StepStats st;
-  st.term = "adapter";
-  st.iteration = s.iteration;
-  st.k = s.k;
-  st.t = s.t;
+  auto st = StepStats::at("adapter", s.iteration, s.k, s.t);
   auto [ja, jb] = pair_joints(s.x0);
   auto pen = motion::penetration(ja, jb, *caps_d_);
   // skip_clear: one host read per run (on CUDA it waits for the queue); a clear pair is left as it is

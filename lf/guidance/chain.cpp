@@ -49,14 +49,13 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
     feet_ = std::make_unique<FootPlant>(cfg.feet, normalizer, timestep_map, diffusion_steps);
     terms_.push_back(feet_.get());
     if (pace_ && cfg.pace.steer_iters > 0 && cfg.feet.pace_weight > 0) {  // its loss in the Pace Controller's passes
-      const auto in_both = window_steps(cfg.feet.window, cfg.feet.window_unit, timestep_map, diffusion_steps);
-      auto shared = pace_->steer_steps();
-      for (size_t k = 0; k < shared.size(); ++k) shared[k] = shared[k] && in_both[k];
+      auto shared = pace_->steer_steps();  // by k: both steer here
+      for (size_t k = 0; k < shared.size(); ++k) shared[k] = shared[k] && feet_->steps()[k];
       const FootPlant* f = feet_.get();
       const double w = cfg.feet.pace_weight;
-      const int64_t* k = &step_;  // the chain's current step: the slide joins only inside feet.window
-      pace_->add_steer_loss([f, w, k, in_both](const torch::Tensor& x0) {
-        const bool in = *k >= 0 && *k < static_cast<int64_t>(in_both.size()) && in_both[static_cast<size_t>(*k)];
+      const int64_t* k = &step_;  // the chain's current step: the slide joins only at the shared steps
+      pace_->add_steer_loss([f, w, k, shared](const torch::Tensor& x0) {
+        const bool in = *k >= 0 && *k < static_cast<int64_t>(shared.size()) && shared[static_cast<size_t>(*k)];
         return in ? w * f->slide(x0) : torch::zeros({x0.size(0)}, x0.options());
       });
       feet_->skip_steps(shared);
@@ -82,8 +81,10 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
       auto term = [a, w](const torch::Tensor& x0) { return w * a->steer_loss(x0); };
       if (pace_ && cfg.pace.steer_iters > 0)
         pace_->add_steer_loss(term);
-      else if (feet_)
+      else if (feet_ && cfg.feet.iters > 0)
         feet_->add_steer_loss(term);
+      else
+        steer_weight_unused_ = true;
     }
   }
 }

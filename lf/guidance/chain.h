@@ -50,6 +50,9 @@ class GuidanceChain : public lf::diffusion::StepHook {
   Adapter* adapter() { return adapter_.get(); }   ///< null when disabled
   ConstraintTerm* constraints() { return constraints_.get(); }  ///< null without constraints
   FootPlant* feet() { return feet_.get(); }       ///< null when disabled
+  /// True when adapter.steer_weight > 0 found no steering to join (no Pace Controller steering x_t,
+  /// no foot-plant term with passes): the weight then does nothing.
+  bool steer_weight_unused() const { return steer_weight_unused_; }
   /// Every term's records in step order (pace before adapter within a step).
   std::vector<StepStats> stats() const;
 
@@ -60,6 +63,7 @@ class GuidanceChain : public lf::diffusion::StepHook {
   std::unique_ptr<FootPlant> feet_;
   std::vector<lf::diffusion::StepHook*> terms_;  ///< enabled terms, in order
   int64_t step_ = -1;                            ///< respaced k of the step being run (before_model sets it)
+  bool steer_weight_unused_ = false;
 };
 
 }  // namespace lf::guidance

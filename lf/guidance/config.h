@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lf/core/config.h"
@@ -151,6 +152,16 @@ struct StepStats {
   double traj_err_after_m = 0;
   int64_t collision_frames_before = 0;  ///< adapter: colliding frames summed over the batch; constraints: frames in a zone
   int64_t collision_frames_after = 0;
+
+  /// A record of `term` at a step (the rest zero).
+  static StepStats at(std::string term, int64_t iteration, int64_t k, int64_t t) {
+    StepStats s;
+    s.term = std::move(term);
+    s.iteration = iteration;
+    s.k = k;
+    s.t = t;
+    return s;
+  }
 };
 
 }  // namespace lf::guidance

@@ -260,11 +260,7 @@ void ConstraintTerm::after_model(lf::diffusion::StepState& s) {
   };
   auto sums = torch::stack({measure(J), measure(J2)}).to(torch::kCPU, torch::kFloat64);
   auto a = sums.accessor<double, 2>();
-  StepStats st;
-  st.term = "constraints";
-  st.iteration = s.iteration;
-  st.k = s.k;
-  st.t = s.t;
+  auto st = StepStats::at("constraints", s.iteration, s.k, s.t);
   st.optimised = true;
   st.loss_before = a[0][0];
   st.loss_after = a[1][0];

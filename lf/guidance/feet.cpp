@@ -1,7 +1,6 @@
 #include "lf/guidance/feet.h"
 
 #include "lf/core/error.h"
-#include "lf/guidance/steer.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
 
@@ -30,8 +29,8 @@ FootPlant::FootPlant(FeetConfig cfg, lf::motion::Normalizer normalizer, const st
     : cfg_(std::move(cfg)), norm_(std::move(normalizer)) {
   cfg_.validate();
   in_.assign(timestep_map.size(), false);
-  steps_ = spread_steps(window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps), cfg_.num_steps);
-  for (int64_t k : steps_) in_[static_cast<size_t>(k)] = true;
+  for (int64_t k : spread_steps(window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps), cfg_.num_steps))
+    in_[static_cast<size_t>(k)] = true;
   if (cfg_.persons == "both")
     persons_ = {0, 1};
   else
@@ -73,11 +72,7 @@ void FootPlant::before_model(lf::diffusion::StepState& s) {
   auto r = steer_through_network(*s.denoise, s.x_t, t, [this](const torch::Tensor& x0) { return loss(x0); }, cfg_.rate,
                                  cfg_.iters, cfg_.max_step);
   s.x_t = r.x_t.to(s.x_t.scalar_type());
-  StepStats st;
-  st.term = "feet";
-  st.iteration = s.iteration;
-  st.k = s.k;
-  st.t = s.t;
+  auto st = StepStats::at("feet", s.iteration, s.k, s.t);
   st.steered = true;
   st.steer_loss_before = r.loss_before;
   stats_.push_back(st);

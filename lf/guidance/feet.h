@@ -47,7 +47,8 @@ class FootPlant : public lf::diffusion::StepHook {
   /// term's loss); the hook does not steer there.
   void skip_steps(const std::vector<bool>& skip);
   const std::vector<StepStats>& stats() const { return stats_; }
-  const std::vector<int64_t>& active_steps() const { return steps_; }  ///< respaced k, in loop order
+  /// By respaced k: the steps where it steers with passes of its own (those skip_steps left).
+  const std::vector<bool>& steps() const { return in_; }
 
  private:
   FeetConfig cfg_;
@@ -55,7 +56,6 @@ class FootPlant : public lf::diffusion::StepHook {
   mutable std::optional<torch::Device> device_;
   mutable std::optional<lf::motion::Normalizer> norm_d_;
   std::vector<bool> in_;             ///< by respaced k
-  std::vector<int64_t> steps_;
   std::vector<int64_t> persons_;     ///< 0 = person 1, 1 = person 2
   std::vector<StepStats> stats_;
   std::vector<X0Loss> extra_;

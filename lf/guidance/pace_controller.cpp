@@ -86,12 +86,7 @@ bool PaceController::after_window(int64_t k) const {
 
 StepStats& PaceController::stats_for(const lf::diffusion::StepState& s) {
   if (stats_.empty() || stats_.back().iteration != s.iteration) {
-    StepStats st;
-    st.term = "pace";
-    st.iteration = s.iteration;
-    st.k = s.k;
-    st.t = s.t;
-    stats_.push_back(st);
+    stats_.push_back(StepStats::at("pace", s.iteration, s.k, s.t));
   }
   return stats_.back();
 }

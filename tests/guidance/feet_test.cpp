@@ -149,5 +149,35 @@ TEST(GuidanceChainActs, TextOnlyActsOnlyWithATextOnlyTerm) {
   EXPECT_FALSE(chain_acts(g, false, false));
 }
 
+
+// adapter.steer_weight joins the Pace Controller's steering where it steers, else the feet term's;
+// with neither the chain says the weight does nothing (lf generate prints that as a warning). Where
+// the Pace Controller steers the feet term's step, the slide rides in its passes and the term
+// takes none of its own there.
+TEST(GuidanceChainActs, TheSteerWeightFindsAPassOrIsReportedUnused) {
+  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  const std::vector<int64_t> map{0, 500};
+  Trajectory path;
+  path.points = torch::zeros({6, 3});
+  path.mask = torch::ones({6, 3}, torch::kBool);
+  GuidanceConfig g;
+  g.adapter.steer_weight = 1;
+  g.adapter.text_only = true;
+  EXPECT_TRUE(GuidanceChain(g, {}, 1, norm, map, 1000).steer_weight_unused());    // text only, nothing steers
+  g.feet.enabled = true;
+  EXPECT_FALSE(GuidanceChain(g, {}, 1, norm, map, 1000).steer_weight_unused());   // the feet term's passes
+  g.feet.iters = 0;
+  EXPECT_TRUE(GuidanceChain(g, {}, 1, norm, map, 1000).steer_weight_unused());
+  g.feet.iters = 4;
+  g.pace.steer_window = {0, 0};
+  g.pace.steer_iters = 2;
+  GuidanceChain guided(g, {path}, 1, norm, map, 1000);
+  EXPECT_FALSE(guided.steer_weight_unused());
+  ASSERT_NE(guided.feet(), nullptr);
+  EXPECT_EQ(guided.feet()->steps(), (std::vector<bool>{false, false}));  // its last step is the Pace Controller's
+  g.feet.pace_weight = 0;                                                  // ... unless it steers on its own
+  EXPECT_EQ(GuidanceChain(g, {path}, 1, norm, map, 1000).feet()->steps(), (std::vector<bool>{true, false}));
+}
+
 }  // namespace
 }  // namespace lf::guidance
