@@ -83,7 +83,7 @@ function(lf_add_library name)
 endfunction()
 
 # ---- modules (dependency order; see docs/design.md) ------------------------------------------
-foreach(mod core dist io motion text model diffusion data guidance eval render train experiment)
+foreach(mod core kernels dist io motion text model diffusion data guidance eval render train experiment)
   if(EXISTS ${PROJECT_SOURCE_DIR}/lf/${mod}/CMakeLists.txt)
     add_subdirectory(lf/${mod})
   endif()

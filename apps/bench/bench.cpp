@@ -3,6 +3,7 @@
 //            [--device cpu|cuda] [--threads 0] [--iters 3] [--warmup 1]
 //            [--sample-steps 0] [--samples 3] [--variants unguided,pace,adapter,both] [--breakdown 0|1]
 //            [--precision exact|fast] [--tf32 0|1] [--attention auto|fused|matmul] [--cuda-graph 0|1]
+//            [--kernels auto|torch] [--profile DIR]
 //            [--cfg-weight 3.5] [--mean F] [--std F] [--trajectory F] [--label TEXT] [--markdown F]
 //            [--deviation 0|1] [--skip-clear 0|1] [--guidance key=value]...
 // Times one denoiser call as the sampler makes it (the doubled classifier-free-guidance batch
@@ -18,7 +19,8 @@
 // active step, colliding or not (adapter.skip_clear false). --guidance pace.opt_iters=5 (repeatable)
 // overrides a field of the guidance config, as `--set guidance.…` does in lf generate. The block
 // stack alone, in its general and its pair form: lf_bench_blocks (apps/bench/blocks.cpp). Prints one
-// JSON object; --markdown F also writes a table (docs/benchmarks.md).
+// JSON object; --markdown F also writes a table (docs/benchmarks.md). --profile DIR writes a Kineto
+// trace of one more sample of each variant (DIR/trace_<variant>.json; scripts/trace_summary.py).
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -32,6 +34,7 @@
 
 #include "lf/core/allocator.h"
 #include "lf/core/error.h"
+#include "lf/core/profile.h"
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
 #include "lf/core/strings.h"
@@ -57,7 +60,7 @@ struct Flags {
   std::string device = "cpu", variants = "unguided,pace,adapter,both";
   std::string mean = "../shared/data/stats/interhuman_262/global_mean.npy";
   std::string std = "../shared/data/stats/interhuman_262/global_std.npy";
-  std::string checkpoint, trajectory, label, markdown;
+  std::string checkpoint, trajectory, label, markdown, profile;
   double cfg_weight = 3.5;
   bool skip_clear = true;  ///< adapter.skip_clear
   std::vector<std::string> guidance_sets;  ///< --guidance "pace.x=v", in order (reported in the JSON)
@@ -82,8 +85,9 @@ Flags parse(int argc, char** argv) {
   const std::map<std::string, std::string*> strings{
       {"model", &f.model},         {"device", &f.device},   {"mean", &f.mean},
       {"std", &f.std},             {"checkpoint", &f.checkpoint}, {"trajectory", &f.trajectory},
-      {"variants", &f.variants},   {"label", &f.label},     {"markdown", &f.markdown},
-      {"precision", &f.inference.precision}, {"attention", &f.inference.attention}};
+      {"variants", &f.variants},   {"label", &f.label},     {"markdown", &f.markdown}, {"profile", &f.profile},
+      {"precision", &f.inference.precision}, {"attention", &f.inference.attention},
+      {"kernels", &f.inference.kernels}};
   const std::map<std::string, int64_t*> ints{
       {"frames", &f.frames}, {"batch", &f.batch},     {"iters", &f.iters},     {"threads", &f.threads},
       {"warmup", &f.warmup}, {"samples", &f.samples}, {"breakdown", &f.breakdown}, {"sample-steps", &f.sample_steps},
@@ -311,6 +315,8 @@ int main(int argc, char** argv) {
                                         : -1.0);
         if (guided) r.set("adapter_collision_frames", coll);
         vj.set(v, r);
+        if (!f.profile.empty())
+          lf::write_kineto_trace(f.profile + "/trace_" + v + ".json", [&] { run(gc, {}, guided, nullptr); }, dev.is_cuda());
       }
       j.set("sample_steps", f.sample_steps);
       j.set("variants", vj);

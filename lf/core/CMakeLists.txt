@@ -1,5 +1,5 @@
 lf_add_library(core
-  SOURCES config.cpp cuda_graph.cpp error.cpp interrupt.cpp log.cpp progress.cpp random.cpp shapes.cpp strings.cpp
+  SOURCES config.cpp cuda_graph.cpp error.cpp interrupt.cpp log.cpp profile.cpp progress.cpp random.cpp shapes.cpp strings.cpp
     threads.cpp allocator.cpp
   DEPS lf_torch lf_fmt
   PRIVATE_DEPS lf_torch_cuda ${CMAKE_DL_LIBS})

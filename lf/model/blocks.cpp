@@ -1,8 +1,13 @@
 #include "lf/model/blocks.h"
 
 #include "lf/core/error.h"
+#include "lf/kernels/fused_ops.h"
 
 namespace lf::model {
+
+using lf::kernels::fused_adaln;
+using lf::kernels::fused_adaln_applies;
+using lf::kernels::Modulation;
 
 void zero_parameters(torch::nn::Module& m) {
   torch::NoGradGuard no_grad;
@@ -55,6 +60,11 @@ torch::Tensor AdaLNImpl::modulate(const torch::Tensor& normed, const torch::Tens
   return out.view({N, T, D});
 }
 
+std::pair<torch::Tensor, torch::Tensor> AdaLNImpl::scale_shift(const torch::Tensor& emb) {
+  auto ss = emb_layers->forward(emb).chunk(2, -1);  // scale, shift: (B, D) each
+  return {(1 + ss[0]).contiguous(), ss[1].contiguous()};
+}
+
 namespace {
 lf::text::MultiheadAttention zero_attn_mha(const BlockOptions& o) {
   return lf::text::MultiheadAttention(
@@ -103,15 +113,22 @@ FFNImpl::FFNImpl(const BlockOptions& o) {
 
 torch::Tensor FFNImpl::forward(const torch::Tensor& x, const torch::Tensor& emb) {
   // In linear1's dtype (bf16 in inference fast mode) up to linear2's output, which returns to x's.
-  auto hidden = torch::gelu(linear1(norm(x, emb).to(linear1->weight.scalar_type())));  // (N, T, ff), exact erf GELU
+  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, norm(x, emb).to(linear1->weight.scalar_type())));  // (N, T, ff), exact erf GELU
   if (is_training()) hidden = dropout(hidden);
-  return linear2(hidden.to(linear2->weight.scalar_type())).to(x.scalar_type());
+  return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type())).to(x.scalar_type());
 }
 
 torch::Tensor FFNImpl::forward_projected(const torch::Tensor& x, const torch::Tensor& emb) {
-  auto hidden = torch::gelu(linear1(norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type())));
-  if (is_training()) hidden = dropout(hidden);                          // (N, T, ff)
-  return linear2(hidden.to(linear2->weight.scalar_type()));            // (N, T, D), linear2's dtype
+  auto xn = norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type());
+  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, xn));    // (N, T, ff)
+  if (is_training()) hidden = dropout(hidden);
+  return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
+}
+
+torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn) {
+  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, xn));  // (N, T, ff)
+  if (is_training()) hidden = dropout(hidden);
+  return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
 }
 
 TransformerBlockImpl::TransformerBlockImpl(const BlockOptions& o) {
@@ -134,12 +151,46 @@ torch::Tensor TransformerBlockImpl::forward_pair(const torch::Tensor& x, const t
   // x is normalised once: the self-attention's AdaLN and the cross-attention's xf_norm (the other
   // person's block input) both start from it. Each branch comes back in its layers' dtype; adding it
   // to the fp32 residual upcasts it exactly.
+  if (lf_kernels && fused_pair_applies(x)) return forward_pair_fused(x, emb, key_padding_mask);
   auto& sa = *sa_block;
   auto normed = adaln_normalise(x);                                                // (2B, T, D)
   auto xn = sa.norm->modulate(normed, emb, sa.attention->in_proj_weight.scalar_type());
   auto h1 = x + sa.attention->forward_projected(xn, xn, key_padding_mask);        // (2B, T, D)
   auto h2 = h1 + ca_block->forward_pair(h1, normed, emb, key_padding_mask);
   return h2 + ffn->forward_projected(h2, emb);
+}
+
+bool TransformerBlockImpl::fused_pair_applies(const torch::Tensor& x) const {
+  const auto bf16 = torch::kBFloat16;
+  return fused_adaln_applies(x, /*swapped_second=*/true) && sa_block->attention->in_proj_weight.scalar_type() == bf16 &&
+         sa_block->attention->out_proj->weight.scalar_type() == bf16 &&
+         ca_block->attention->in_proj_weight.scalar_type() == bf16 &&
+         ca_block->attention->out_proj->weight.scalar_type() == bf16 && ffn->linear1->weight.scalar_type() == bf16 &&
+         ffn->linear2->weight.scalar_type() == bf16;
+}
+
+torch::Tensor TransformerBlockImpl::forward_pair_fused(const torch::Tensor& x, const torch::Tensor& emb,
+                                                       const torch::Tensor& key_padding_mask) {
+  auto& sa = *sa_block;
+  auto& ca = *ca_block;
+  const auto bf16 = x.options().dtype(torch::kBFloat16);
+  auto modulation = [&](AdaLNImpl& norm) {
+    auto [scale1p, shift] = norm.scale_shift(emb);  // (B, D) each
+    return Modulation{scale1p, shift, torch::empty(x.sizes(), bf16)};
+  };
+  // x -> sa's AdaLN (xn) and xf_norm's, persons swapped (xf): (2B, T, D) bf16 each.
+  const auto xn = modulation(*sa.norm), xf = modulation(*ca.xf_norm);
+  fused_adaln(x, {}, {}, xn, xf, kAdaLNEps);
+  auto o1 = sa.attention->forward_projected(xn.out, xn.out, key_padding_mask);  // (2B, T, D) bf16
+  // h1 = x + o1 (fp32) and ca's AdaLN of it (q).
+  auto h1 = torch::empty_like(x);
+  const auto q = modulation(*ca.norm);
+  fused_adaln(x, o1, h1, q, {}, kAdaLNEps);
+  auto o2 = ca.attention->forward_projected(q.out, xf.out, key_padding_mask);   // (2B, T, D) bf16
+  auto h2 = torch::empty_like(x);
+  const auto f = modulation(*ffn->norm);
+  fused_adaln(h1, o2, h2, f, {}, kAdaLNEps);
+  return lf::kernels::residual_add(h2, ffn->forward_modulated(f.out));  // (2B, T, D) fp32
 }
 
 }  // namespace lf::model

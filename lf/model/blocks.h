@@ -11,6 +11,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <utility>
 
 #include "lf/text/clip_text.h"
 
@@ -38,6 +39,8 @@ class AdaLNImpl : public torch::nn::Module {
   /// math is rounded to `dtype` on store); the values are those of forward() + .to(dtype), bit for bit.
   torch::Tensor modulate(const torch::Tensor& normed, const torch::Tensor& emb, c10::ScalarType dtype,
                          bool swap_persons = false);
+  /// For lf's fused kernel (lf/kernels/fused_ops.h): (1 + scale, shift), each (B, D) fp32 contiguous.
+  std::pair<torch::Tensor, torch::Tensor> scale_shift(const torch::Tensor& emb);
   int64_t latent_dim;
   torch::nn::Sequential emb_layers{nullptr};
 };
@@ -89,6 +92,8 @@ class FFNImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& emb);  // (N, T, D), (B, E) -> (N, T, D)
   /// forward() in linear2's dtype (no cast back), the AdaLN written in linear1's.
   torch::Tensor forward_projected(const torch::Tensor& x, const torch::Tensor& emb);
+  /// The layers after the AdaLN: xn = norm(x, emb) in linear1's dtype -> (N, T, D) in linear2's.
+  torch::Tensor forward_modulated(const torch::Tensor& xn);
   AdaLN norm{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
   torch::nn::Dropout dropout{nullptr};
@@ -108,9 +113,19 @@ class TransformerBlockImpl : public torch::nn::Module {
   /// straight in the attention / feed-forward dtype and the branches added to the residual without a
   /// cast pass (docs/benchmarks.md).
   torch::Tensor forward_pair(const torch::Tensor& x, const torch::Tensor& emb, const torch::Tensor& key_padding_mask);
+  /// Inference fast mode on CUDA (inference.kernels: auto, set by apply_inference): forward_pair
+  /// runs its three AdaLNs through lf's fused kernel (lf/kernels/fused_ops.h) where it applies: one
+  /// pass for the block input's two modulations, one each for the residual add + AdaLN after the
+  /// two attentions. Not bit for bit (a two-pass LayerNorm in registers): within bf16's rounding.
+  bool lf_kernels = false;
   VanillaSelfAttention sa_block{nullptr};
   VanillaCrossAttention ca_block{nullptr};
   FFN ffn{nullptr};
+
+ private:
+  bool fused_pair_applies(const torch::Tensor& x) const;
+  torch::Tensor forward_pair_fused(const torch::Tensor& x, const torch::Tensor& emb,
+                                   const torch::Tensor& key_padding_mask);
 };
 TORCH_MODULE(TransformerBlock);
 

@@ -3,6 +3,7 @@
 #include "lf/core/cuda_graph.h"
 #include "lf/core/error.h"
 #include "lf/model/blocks.h"
+#include "lf/kernels/fused_ops.h"
 
 namespace lf::model {
 
@@ -15,17 +16,23 @@ void InferenceConfig::visit_fields(lf::FieldVisitor& v) {
           {"attention kernel: auto (fused where libtorch >= 2.1 has it), fused, matmul (matmul-softmax-matmul)", {},
            {"auto", "fused", "matmul"}});
   v.field("cuda_graph", cuda_graph, {"CUDA: capture each denoiser call once per shape and replay it every step"});
+  v.field("kernels", kernels,
+          {"fast mode on CUDA: auto (lf's fused residual-add/LayerNorm/AdaLN kernel where built, the attention's "
+           "zero slot applied after one flash call), torch (LibTorch's ops only)", {}, {"auto", "torch"}});
 }
 
 void InferenceConfig::validate() const {
   LF_CHECK(precision == "exact" || precision == "fast", "precision: got \"{}\", expected exact or fast", precision);
   LF_CHECK(attention == "auto" || attention == "fused" || attention == "matmul",
            "attention: got \"{}\", expected auto, fused or matmul", attention);
+  LF_CHECK(kernels == "auto" || kernels == "torch", "kernels: got \"{}\", expected auto or torch", kernels);
 }
 
 std::string describe(const InferencePlan& plan) {
-  return fmt::format("{}{}{}{}", plan.compute_dtype == torch::kBFloat16 ? "fast" : "exact", plan.tf32 ? "+tf32" : "",
-                     plan.fused_attention ? "+fused_attention" : "", plan.cuda_graph ? "+cuda_graph" : "");
+  return fmt::format("{}{}{}{}{}{}", plan.compute_dtype == torch::kBFloat16 ? "fast" : "exact",
+                     plan.tf32 ? "+tf32" : "", plan.fused_attention ? "+fused_attention" : "",
+                     plan.cuda_graph ? "+cuda_graph" : "", plan.lf_kernels ? "+lf_kernels" : "",
+                     plan.flash_zero_slot ? "+flash_zero_slot" : "");
 }
 
 std::vector<torch::Tensor> low_precision_parameters(InterGen& net) {
@@ -58,6 +65,19 @@ InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::
                                      TORCH_VERSION));
   for (auto& m : net->modules(/*include_self=*/false))
     if (auto* mha = dynamic_cast<lf::text::MultiheadAttentionImpl*>(m.get())) mha->options.fused(plan.fused_attention);
+
+  const bool fast_cuda = cfg.kernels == "auto" && plan.compute_dtype == torch::kBFloat16 && device.is_cuda();
+  plan.lf_kernels = fast_cuda && lf::kernels::lf_kernels_built();
+  plan.flash_zero_slot = fast_cuda && plan.fused_attention;
+  if (fast_cuda && !lf::kernels::lf_kernels_built())
+    plan.notes.push_back("inference.kernels: this build has no lf CUDA kernels (no nvcc at configure time); "
+                         "the AdaLNs run LibTorch's ops");
+  for (const auto& block : *net->decoder->net->blocks) {
+    auto* b = block->as<TransformerBlockImpl>();
+    b->lf_kernels = plan.lf_kernels;
+    for (auto* mha : {b->sa_block->attention.get(), b->ca_block->attention.get()})
+      mha->options.lse_zero_slot(plan.flash_zero_slot);
+  }
 
   plan.tf32 = cfg.tf32 && device.is_cuda();
   if (cfg.tf32 && !device.is_cuda()) plan.notes.push_back("inference.tf32: ignored on the CPU (no TF32 there)");

@@ -10,6 +10,10 @@
 //                    in bf16), embeddings and the output layer stay fp32, as do the text path (run
 //                    once per prompt), the sampler, classifier-free guidance and the guidance terms.
 //                    On CPUs with AVX512-BF16/AMX oneDNN runs these products several times faster.
+//   kernels auto     (fast mode, CUDA, outside autograd) the blocks' residual add + LayerNorm +
+//                    AdaLN modulations run as lf's fused kernel (lf/kernels/fused_ops.h, where the
+//                    build has nvcc), and the attention's zero slot is applied after one flash
+//                    call instead of being copied onto K and V; `torch` keeps LibTorch's ops only.
 // Deviations from exact fp32 are measured in docs/benchmarks.md ("Inference modes").
 #pragma once
 
@@ -28,6 +32,7 @@ struct InferenceConfig : lf::Config {
   bool tf32 = false;                ///< CUDA: fp32 matrix products may use TF32 (10-bit mantissa inputs)
   std::string attention = "auto";   ///< auto (fused where libtorch has it) | fused | matmul
   bool cuda_graph = true;           ///< CUDA: capture each denoiser call once, replay it every step
+  std::string kernels = "auto";     ///< fast mode on CUDA: auto (lf's fused kernels where built) | torch
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };
@@ -38,6 +43,8 @@ struct InferencePlan {
   bool fused_attention = false;
   bool tf32 = false;
   bool cuda_graph = false;          ///< requested and possible on this device and build
+  bool lf_kernels = false;          ///< the blocks' AdaLNs run lf's fused CUDA kernel (lf/kernels/fused_ops.h)
+  bool flash_zero_slot = false;     ///< the zero key/value slot as out * sigmoid(logsumexp) (flash attention)
   std::vector<std::string> notes;   ///< e.g. "attention: fused requested, this libtorch has none"
 };
 

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "lf/core/error.h"
+#include "lf/kernels/fused_ops.h"
 
 namespace lf::text {
 
@@ -55,6 +56,11 @@ torch::Tensor MultiheadAttentionImpl::forward_projected(const torch::Tensor& que
   q = q.view({B, Tq, H, hd}).transpose(1, 2);
   k = k.view({B, Tk, H, hd}).transpose(1, 2);
   v = v.view({B, Tk, H, hd}).transpose(1, 2);
+  if (options.lse_zero_slot() && options.fused() && options.add_zero_attn() && !key_padding_mask.defined() &&
+      !attn_mask.defined() && q.is_cuda() && !torch::GradMode::is_enabled()) {
+    auto merged = zero_slot_attention(q, k, v, 1.0 / std::sqrt(static_cast<double>(hd)));  // (B, Tq, E)
+    if (merged.defined()) return lf::kernels::fast_linear(out_proj, merged.to(out_proj->weight.scalar_type()));
+  }
   int64_t keys = Tk;
   torch::Tensor kpm = key_padding_mask, mask = attn_mask;
   if (options.add_zero_attn()) {
@@ -95,7 +101,31 @@ torch::Tensor MultiheadAttentionImpl::forward_projected(const torch::Tensor& que
     out = torch::matmul(probs, v);
   }
   auto merged = out.transpose(1, 2).reshape({B, Tq, E}).to(out_proj->weight.scalar_type());  // (B, Tq, E)
-  return out_proj(merged);  // (B, Tq, E), weights' dtype
+  return lf::kernels::fast_linear(out_proj, merged);  // (B, Tq, E), weights' dtype
+}
+
+torch::Tensor zero_slot_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, double scale,
+                                  SdpBackend backend) {
+#if LF_HAVE_SDPA_LSE
+  if (!q.is_cuda() || (q.scalar_type() != torch::kBFloat16 && q.scalar_type() != torch::kHalf)) return {};
+  if (backend == SdpBackend::kChoice)
+    backend = static_cast<SdpBackend>(at::_fused_sdp_choice(q, k, v, c10::nullopt, 0.0, false, scale, false));
+  torch::Tensor o, lse;  // (B, H, Tq, hd), (B, H, Tq[, 1]) fp32
+  if (backend == SdpBackend::kCudnn) {
+    auto r = at::_scaled_dot_product_cudnn_attention(q, k, v, c10::nullopt, /*compute_log_sumexp=*/true, 0.0, false,
+                                                     false, scale);
+    o = std::get<0>(r), lse = std::get<1>(r);
+  } else if (backend == SdpBackend::kFlash) {
+    auto r = at::_scaled_dot_product_flash_attention(q, k, v, 0.0, false, false, scale);
+    o = std::get<0>(r), lse = std::get<1>(r);
+  } else {
+    return {};
+  }
+  return lf::kernels::zero_slot_scale(o, lse);  // (B, Tq, H * hd)
+#else
+  (void)q, (void)k, (void)v, (void)scale, (void)backend;
+  return {};
+#endif
 }
 
 // ---- CLIP text transformer -----------------------------------------------------------------------

@@ -22,6 +22,13 @@
 #else
 #define LF_HAVE_SDPA 0
 #endif
+/// libtorch >= 2.5: the fused kernels' private ops that return the log-sum-exp (flash, cuDNN) and
+/// the dispatcher's backend choice with the signature used here.
+#if TORCH_VERSION_MAJOR > 2 || (TORCH_VERSION_MAJOR == 2 && TORCH_VERSION_MINOR >= 5)
+#define LF_HAVE_SDPA_LSE 1
+#else
+#define LF_HAVE_SDPA_LSE 0
+#endif
 
 namespace lf::text {
 
@@ -42,10 +49,27 @@ struct MultiheadAttentionOptions {
   /// Inference: one fused scaled_dot_product_attention call instead of matmul -> softmax -> matmul
   /// (libtorch >= 2.1; same semantics, zero slot included; ignored where unavailable or in training).
   TORCH_ARG(bool, fused) = false;
+  /// Inference on CUDA with fused, add_zero_attn, bf16/fp16 activations, no masks and no autograd
+  /// (libtorch >= 2.5): one fused attention call over the real keys (the backend libtorch would
+  /// choose, flash or cuDNN), then out * sigmoid(logsumexp), which is the softmax with the zero
+  /// key/value slot (exp(0) in the denominator, 0 in the numerator), instead of copying K and V
+  /// with the slot appended (inference.kernels: auto; zero_slot_attention below).
+  TORCH_ARG(bool, lse_zero_slot) = false;
 };
 
 /// Whether this libtorch has the fused attention call (MultiheadAttentionOptions::fused).
 constexpr bool fused_attention_available() { return LF_HAVE_SDPA != 0; }
+
+/// Fused-attention backends, numbered as libtorch's sdp::SDPBackend (at::_fused_sdp_choice).
+enum class SdpBackend : int64_t { kChoice = -2, kMath = 0, kFlash = 1, kEfficient = 2, kCudnn = 3 };
+
+/// softmax(q k^T * scale) over [the real keys, one key/value of zeros] times [v, 0], heads merged:
+/// q, k, v (B, H, T, hd) bf16/fp16 on CUDA -> (B, Tq, H * hd), from one flash or cuDNN call that
+/// returns the log-sum-exp (then * sigmoid(lse), lf::kernels::zero_slot_scale). `backend` kChoice
+/// takes libtorch's choice for these inputs. Undefined where that backend cannot run here
+/// (another choice, or libtorch < 2.5): the caller then appends the slot itself.
+torch::Tensor zero_slot_attention(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& v, double scale,
+                                  SdpBackend backend = SdpBackend::kChoice);
 
 class MultiheadAttentionImpl : public torch::nn::Module {
  public:

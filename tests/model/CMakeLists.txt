@@ -11,4 +11,4 @@ lf_add_test(lf_model_tests SOURCES intergen_golden_test.cpp DEPS lf::model lf::i
             FIXTURES golden_tiny)
 target_compile_definitions(lf_model_tests PRIVATE LF_GOLDEN_TINY_ARCHIVE="${LF_GOLDEN_TINY_ARCHIVE}")
 
-lf_add_test(lf_model_unit_tests SOURCES allocator_test.cpp attention_test.cpp denoiser_test.cpp DEPS lf::model LABELS unit)
+lf_add_test(lf_model_unit_tests SOURCES allocator_test.cpp attention_test.cpp denoiser_test.cpp fused_ops_test.cpp DEPS lf::model LABELS unit)

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# scripts/gpu_kernels.sh — lf's CUDA kernels (inference.kernels, lf/model/fused_ops.h) on one GPU in
+# one call: the build against the wheel's libtorch, the kernels' tests, the block stack at batch 64
+# with a Kineto profile of each setting (lf_bench_blocks --profile; scripts/trace_summary.py), and
+# the sampler end to end with kernels auto and torch at batch 64 and 1 (lf_bench, fast mode, CUDA
+# graph, unguided and both modules). Writes $OUT/kernels.tar.gz (JSON lines, summaries, traces).
+# LF_KERNELS_FULL=1 also builds and runs the whole test suite (scripts/gpu_check.sh does it alone).
+source "$(dirname "$0")/gpu_common.sh"
+[ -e ../shared ] || ln -s "$LF_SHARED_DIR" ../shared
+CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)"
+echo "== card: $CARD; $(nproc) cores"
+lf_gpu_configure -DLF_BUILD_TESTS=ON || exit 1
+lf_gpu_build build.log lf_bench_blocks lf_model_unit_tests lf_bench || exit 1
+R="$OUT/kernels"; mkdir -p "$R/prof"
+"$B/tests/model/lf_model_unit_tests" --gtest_filter='FusedAdaLN*:InferenceKernels*:Denoiser*:Attention*' > "$R/unit.log" 2>&1
+grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|Expected|Which|error" "$R/unit.log" | head -30
+echo "== block stack, batch 64 (CFG 128), fast"
+timeout 200 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused --profile "$R/prof" | tee "$R/blocks.jsonl"
+"$PY" scripts/trace_summary.py "$R"/prof/trace_pair_auto.json "$R"/prof/trace_pair_torch.json --top 22 | tee "$R/trace_summary.txt"
+STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
+bench() {  # bench NAME FLAGS...
+  echo "== $1"; local name=$1; shift
+  timeout 150 "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
+    --sample-steps 50 --precision fast --attention fused --cuda-graph 1 --deviation 1 --markdown "$R/$name.md" "$@" | tee -a "$R/bench.jsonl"
+  [ -f "$R/$name.md" ] && cat "$R/$name.md"
+}
+for k in auto torch; do bench "b64_$k" --batch 64 --samples 3 --iters 3 --variants unguided,both --kernels $k; done
+for k in auto torch; do bench "b1_$k" --samples 10 --iters 10 --variants unguided,both --kernels $k --breakdown 1; done
+# Where a guided batch-1 sample's extra time goes: one profiled sample of each variant.
+mkdir -p "$R/prof1"
+bench b1_profile --samples 2 --iters 3 --variants unguided,both --profile "$R/prof1" > /dev/null
+"$PY" scripts/trace_summary.py "$R"/prof1/trace_unguided.json "$R"/prof1/trace_both.json --top 25 | tee "$R/trace_b1.txt"
+rm -f "$R"/prof1/*.json  # large; the summary is kept
+tar -C "$OUT" -czf "$OUT/kernels.tar.gz" kernels

@@ -1,0 +1,222 @@
+// lf's CUDA kernels for inference fast mode (lf/model/fused_ops.h, inference.kernels) against
+// LibTorch's ops: the fused residual add + LayerNorm + AdaLN modulations, a whole block's pair form
+// with them, the attention's zero slot applied after one flash call, and where apply_inference
+// turns them on. The kernel cases need CUDA and a build with nvcc (skipped elsewhere); the switch's
+// cases run everywhere.
+#include <torch/torch.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "lf/core/error.h"
+#include "lf/model/blocks.h"
+#include "lf/kernels/fused_ops.h"
+#include "lf/model/inference.h"
+#include "lf/model/intergen.h"
+#include "lf/text/clip_text.h"
+#include "tests/support/testing.h"
+
+namespace {
+
+using lf::kernels::Modulation;
+
+constexpr double kBf16Step = 1.0 / 128;  // bf16 keeps 8 significant bits: one rounding is < 2^-8 relative
+
+bool kernels_here() { return torch::cuda::is_available() && lf::kernels::lf_kernels_built(); }
+
+/// Each element of `got` within one bf16 rounding of `want` (computed in fp32) and nothing left unwritten.
+void expect_one_rounding(const torch::Tensor& got, const torch::Tensor& want, const std::string& what) {
+  ASSERT_EQ(got.scalar_type(), torch::kBFloat16) << what;
+  auto g = got.to(torch::kCPU, torch::kFloat), w = want.to(torch::kCPU, torch::kFloat);
+  EXPECT_FALSE(torch::isnan(g).any().item<bool>()) << what << ": unwritten (poisoned) elements";
+  // One rounding of w plus the few fp32 ulps by which two LayerNorms' sums may differ.
+  auto bound = w.abs() * (kBf16Step / 2) * 1.01 + 1e-5;
+  auto over = ((g - w).abs() > bound).sum().item<int64_t>();
+  EXPECT_EQ(over, 0) << what << ": max |diff| " << (g - w).abs().max().item<double>();
+}
+
+struct FusedAdaLN : lf::test::SeedingFixture {};
+
+TEST_F(FusedAdaLN, ResidualAddLayerNormAndBothModulationsAreLibTorchsWithinOneBf16Rounding) {
+  if (!kernels_here()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels (a build with nvcc)";
+  const auto dev = torch::Device(torch::kCUDA);
+  for (const int64_t D : {128, 1024}) {
+    constexpr int64_t kB = 3, kT = 37;  // rows not a multiple of the kernel's 8 per block
+    auto f32 = torch::TensorOptions().device(dev);
+    auto x = torch::randn({2 * kB, kT, D}, f32) * 3 + 0.5;  // (2B, T, D): [a; b]
+    auto res = torch::randn({2 * kB, kT, D}, f32).to(torch::kBFloat16);
+    Modulation m1{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
+    Modulation m2{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
+    auto h = torch::full_like(x, NAN);
+    torch::NoGradGuard ng;
+    lf::kernels::fused_adaln(x, res, h, m1, m2, lf::model::kAdaLNEps);
+    auto want_h = x + res.to(torch::kFloat);
+    EXPECT_TRUE(torch::equal(h, want_h)) << "D " << D << ": h = x + residual, in fp32";
+    auto n = lf::model::adaln_normalise(want_h).view({2, kB, kT, D});
+    auto want1 = torch::addcmul(m1.shift.view({1, kB, 1, D}), n, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
+    auto swapped = torch::cat({n.select(0, 1).unsqueeze(0), n.select(0, 0).unsqueeze(0)}, 0);
+    auto want2 = torch::addcmul(m2.shift.view({1, kB, 1, D}), swapped, m2.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
+    expect_one_rounding(m1.out, want1, fmt::format("D {}: the first modulation", D));
+    expect_one_rounding(m2.out, want2, fmt::format("D {}: the second modulation, persons swapped", D));
+    // Without a residual the kernel normalises x itself and writes one output.
+    Modulation m3{m1.scale1p, m1.shift, torch::full_like(res, NAN)};
+    lf::kernels::fused_adaln(x, {}, {}, m3, {}, lf::model::kAdaLNEps);
+    auto n0 = lf::model::adaln_normalise(x).view({2, kB, kT, D});
+    expect_one_rounding(m3.out, torch::addcmul(m1.shift.view({1, kB, 1, D}), n0, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D}),
+                        fmt::format("D {}: no residual", D));
+    // The block's last residual add: the same fp32 sums as LibTorch's mixed-dtype add.
+    EXPECT_TRUE(torch::equal(lf::kernels::residual_add(x, res), want_h)) << "D " << D << ": residual_add";
+  }
+}
+
+TEST_F(FusedAdaLN, DoesNotApplyUnderAutogradOrToWidthsItWasNotBuiltFor) {
+  auto opt = torch::TensorOptions().device(torch::cuda::is_available() ? torch::kCUDA : torch::kCPU);
+  auto x = torch::randn({4, 3, 128}, opt);
+  {
+    torch::NoGradGuard ng;
+    EXPECT_EQ(lf::kernels::fused_adaln_applies(x, true), kernels_here());
+    EXPECT_FALSE(lf::kernels::fused_adaln_applies(torch::randn({4, 3, 96}, opt), false));        // width
+    EXPECT_FALSE(lf::kernels::fused_adaln_applies(x.to(torch::kBFloat16), false));              // dtype
+    EXPECT_FALSE(lf::kernels::fused_adaln_applies(x.transpose(0, 1), false));                   // layout
+    EXPECT_FALSE(lf::kernels::fused_adaln_applies(x.to(torch::kCPU), false));                   // device
+  }
+  EXPECT_FALSE(lf::kernels::fused_adaln_applies(x, true));  // grad mode on: the steered passes need autograd
+}
+
+// A block in fast mode: forward_pair with lf's kernels against LibTorch's pair form (bit for bit
+// equal to the reference's general form, denoiser_test.cpp), within bf16's rounding of a block.
+TEST_F(FusedAdaLN, ABlocksPairFormWithLfKernelsIsLibTorchsWithinBf16) {
+  if (!kernels_here()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels (a build with nvcc)";
+  constexpr int64_t kB = 2, kT = 21, kD = 128;
+  lf::model::TransformerBlock block(lf::model::BlockOptions(kD, 4, 256).dropout(0));
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : block->parameters()) p.normal_(0, 0.05);
+    for (auto* m : {static_cast<torch::nn::Module*>(block->sa_block->attention.get()),
+                    static_cast<torch::nn::Module*>(block->ca_block->attention.get()),
+                    static_cast<torch::nn::Module*>(block->ffn->linear1.get()),
+                    static_cast<torch::nn::Module*>(block->ffn->linear2.get())})
+      for (auto& p : m->parameters()) p.set_data(p.data().to(torch::kBFloat16));
+  }
+  block->eval();
+  block->to(torch::kCUDA);
+  auto x = torch::randn({2 * kB, kT, kD}, torch::kCUDA);
+  auto emb = torch::randn({kB, kD}, torch::kCUDA);
+  torch::NoGradGuard ng;
+  block->lf_kernels = false;
+  auto ref = block->forward_pair(x, emb, {});
+  block->lf_kernels = true;
+  auto got = block->forward_pair(x, emb, {});
+  const double rel = ((got - ref).norm() / (ref - x).norm()).item<double>();  // of the block's update
+  EXPECT_LT(rel, 2e-2) << "relative to the block's update";
+  EXPECT_GT(rel, 0) << "the fused path did not run";
+  EXPECT_TRUE(torch::allclose(got, ref, 5e-2, 5e-2));
+}
+
+// The identity behind the zero slot, on any device: softmax over [keys, one zero key] times
+// [v, 0] = softmax over the keys times sigmoid(logsumexp).
+TEST_F(FusedAdaLN, ZeroSlotScaleIsTheSoftmaxWithTheZeroKeyAppended) {
+  constexpr int64_t kB = 2, kH = 3, kT = 5, kK = 4, kHd = 16;
+  auto dev = torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  auto q = torch::randn({kB, kH, kT, kHd}, torch::kDouble), k = torch::randn({kB, kH, kK, kHd}, torch::kDouble);
+  auto v = torch::randn({kB, kH, kK, kHd}, torch::kDouble);
+  auto scores = torch::matmul(q, k.transpose(-2, -1)) / 4;                              // (B, H, T, K)
+  auto with_slot = torch::cat({scores, torch::zeros({kB, kH, kT, 1}, torch::kDouble)}, -1).softmax(-1);
+  auto want = torch::matmul(with_slot.narrow(-1, 0, kK), v).transpose(1, 2).reshape({kB, kT, kH * kHd});
+  auto o = torch::matmul(scores.softmax(-1), v);                                       // without the slot
+  auto lse = torch::logsumexp(scores, -1);                                             // (B, H, T)
+  for (auto dtype : {torch::kFloat, torch::kBFloat16}) {
+    auto got = lf::kernels::zero_slot_scale(o.to(dev, dtype), lse.to(dev, torch::kFloat)).to(torch::kCPU, torch::kDouble);
+    const double rel = ((got - want).norm() / want.norm()).item<double>();
+    EXPECT_LT(rel, dtype == torch::kFloat ? 1e-6 : 1e-2) << c10::toString(dtype);
+  }
+  // The slot matters here (4 keys): without it the output is far off.
+  auto plain = o.transpose(1, 2).reshape({kB, kT, kH * kHd});
+  EXPECT_GT(((plain - want).norm() / want.norm()).item<double>(), 0.05);
+}
+
+// Each fused backend that returns the log-sum-exp (flash, cuDNN), with the slot applied after it,
+// against the fp32 matmul path with the slot concatenated.
+TEST_F(FusedAdaLN, TheZeroSlotAfterFlashAndCudnnIsTheConcatenatedSlotWithinBf16) {
+  if (!torch::cuda::is_available() || !LF_HAVE_SDPA_LSE) GTEST_SKIP() << "needs CUDA and libtorch >= 2.5";
+  constexpr int64_t kE = 256, kH = 2, kB = 3, kT = 33, kKeys = 5;  // head_dim 128, as the full-size denoiser
+  lf::text::MultiheadAttention mha(lf::text::MultiheadAttentionOptions(kE, kH).add_zero_attn(true));
+  {
+    torch::NoGradGuard ng;
+    for (auto& p : mha->parameters()) p.normal_(0, 0.1);
+  }
+  mha->eval();
+  mha->to(torch::kCUDA);
+  auto q = torch::randn({kB, kT, kE}, torch::kCUDA), kv = torch::randn({kB, kKeys, kE}, torch::kCUDA);
+  torch::NoGradGuard ng;
+  auto exact = mha->forward(q, kv);  // fp32, matmul-softmax-matmul, the slot concatenated
+  mha->to(torch::kBFloat16);
+  mha->options.fused(true);
+  auto qb = q.to(torch::kBFloat16), kvb = kv.to(torch::kBFloat16);
+  auto cat_slot = mha->forward(qb, kvb).to(torch::kFloat);
+  const double e_cat = ((cat_slot - exact).norm() / exact.norm()).item<double>();
+  // The heads as the module makes them, for the backends one by one.
+  auto proj = [&](const torch::Tensor& x, int64_t part, int64_t T) {
+    return torch::linear(x, mha->in_proj_weight.narrow(0, part * kE, kE), mha->in_proj_bias.narrow(0, part * kE, kE))
+        .view({kB, T, kH, kE / kH}).transpose(1, 2);  // (B, H, T, hd)
+  };
+  auto qh = proj(qb, 0, kT), kh = proj(kvb, 1, kKeys), vh = proj(kvb, 2, kKeys);
+  int ran = 0;
+  for (auto backend : {lf::text::SdpBackend::kFlash, lf::text::SdpBackend::kCudnn, lf::text::SdpBackend::kChoice}) {
+    torch::Tensor merged;
+    try {
+      merged = lf::text::zero_slot_attention(qh, kh, vh, 1.0 / std::sqrt(kE / kH), backend);
+    } catch (const c10::Error& e) {  // a backend this card or build does not run
+      std::printf("backend %d not run here: %s\n", static_cast<int>(backend), e.what_without_backtrace());
+      continue;
+    }
+    if (!merged.defined()) continue;
+    ++ran;
+    auto got = mha->out_proj->forward(merged).to(torch::kFloat);
+    const double e = ((got - exact).norm() / exact.norm()).item<double>();
+    EXPECT_LT(e, 2 * e_cat + 2e-3) << "backend " << static_cast<int>(backend) << ": no worse than bf16's own error";
+  }
+  EXPECT_GE(ran, 1) << "no fused backend ran";
+  // Through the module's switch (libtorch's choice of backend).
+  mha->options.lse_zero_slot(true);
+  auto lse_slot = mha->forward(qb, kvb).to(torch::kFloat);
+  EXPECT_LT(((lse_slot - exact).norm() / exact.norm()).item<double>(), 2 * e_cat + 2e-3);
+}
+
+TEST(InferenceKernels, TheSwitchIsValidatedAndOnlyActsInFastModeOnCuda) {
+  lf::model::InferenceConfig cfg;
+  EXPECT_EQ(cfg.kernels, "auto");
+  cfg.kernels = "triton";
+  try {
+    cfg.validate();
+    ADD_FAILURE() << "kernels: triton was accepted";
+  } catch (const lf::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("kernels: got \"triton\", expected auto or torch"), std::string::npos) << e.what();
+  }
+  lf::model::ModelConfig mc = lf::model::ModelConfig::golden_tiny();
+  lf::model::InterGen net(mc);
+  auto blocks_flag = [&] {
+    return net->decoder->net->blocks->ptr(0)->as<lf::model::TransformerBlockImpl>()->lf_kernels;
+  };
+  cfg.kernels = "auto";
+  cfg.precision = "fast";
+  auto plan = lf::model::apply_inference(net, cfg, torch::kCPU);  // CPU: LibTorch's ops
+  EXPECT_FALSE(plan.lf_kernels);
+  EXPECT_FALSE(plan.flash_zero_slot);
+  EXPECT_FALSE(blocks_flag());
+  if (!torch::cuda::is_available()) return;
+  net->to(torch::kCUDA);
+  plan = lf::model::apply_inference(net, cfg, torch::kCUDA);
+  EXPECT_EQ(plan.lf_kernels, lf::kernels::lf_kernels_built());
+  EXPECT_EQ(blocks_flag(), plan.lf_kernels);
+  EXPECT_EQ(plan.flash_zero_slot, lf::text::fused_attention_available());
+  cfg.kernels = "torch";
+  plan = lf::model::apply_inference(net, cfg, torch::kCUDA);
+  EXPECT_FALSE(plan.lf_kernels || plan.flash_zero_slot || blocks_flag());
+  cfg.kernels = "auto";
+  cfg.precision = "exact";  // exact mode keeps the reference's fp32 numbers
+  plan = lf::model::apply_inference(net, cfg, torch::kCUDA);
+  EXPECT_FALSE(plan.lf_kernels || plan.flash_zero_slot || blocks_flag());
+}
+
+}  // namespace
