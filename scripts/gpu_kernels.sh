@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# scripts/gpu_kernels.sh — lf's CUDA kernels (inference.kernels, lf/model/fused_ops.h) on one GPU in
+# scripts/gpu_kernels.sh — lf's CUDA kernels (inference.kernels, lf/kernels/fused_ops.h) on one GPU in
 # one call: the build against the wheel's libtorch, the kernels' tests, the block stack at batch 64
 # with a Kineto profile of each setting (lf_bench_blocks --profile; scripts/trace_summary.py), and
 # the sampler end to end with kernels auto and torch at batch 64 and 1 (lf_bench, fast mode, CUDA

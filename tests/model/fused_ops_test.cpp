@@ -1,4 +1,4 @@
-// lf's CUDA kernels for inference fast mode (lf/model/fused_ops.h, inference.kernels) against
+// lf's CUDA kernels for inference fast mode (lf/kernels/fused_ops.h, inference.kernels) against
 // LibTorch's ops: the fused residual add + LayerNorm + AdaLN modulations, a whole block's pair form
 // with them, the attention's zero slot applied after one flash call, and where apply_inference
 // turns them on. The kernel cases need CUDA and a build with nvcc (skipped elsewhere); the switch's
