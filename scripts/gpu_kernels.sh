@@ -12,11 +12,12 @@ echo "== card: $CARD; $(nproc) cores"
 lf_gpu_configure -DLF_BUILD_TESTS=ON || exit 1
 lf_gpu_build build.log lf_bench_blocks lf_model_unit_tests lf_bench || exit 1
 R="$OUT/kernels"; mkdir -p "$R/prof"
-"$B/tests/model/lf_model_unit_tests" --gtest_filter='FusedAdaLN*:InferenceKernels*:Denoiser*:Attention*' > "$R/unit.log" 2>&1
+"$B/tests/model/lf_model_unit_tests" --gtest_filter='FusedAdaLN*:InferenceKernels*:FastLinear*:Denoiser*:Attention*' > "$R/unit.log" 2>&1
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|Expected|Which|error" "$R/unit.log" | head -30
-echo "== block stack, batch 64 (CFG 128), fast"
-timeout 200 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused --profile "$R/prof" | tee "$R/blocks.jsonl"
-"$PY" scripts/trace_summary.py "$R"/prof/trace_pair_auto.json "$R"/prof/trace_pair_torch.json --top 22 | tee "$R/trace_summary.txt"
+PROFILE="${LF_KERNELS_PROFILE:-1}"  # 0: no block-stack profile, no batch-1 profile (a short call)
+[ "$PROFILE" = 1 ] && echo "== block stack, batch 64 (CFG 128), fast"
+[ "$PROFILE" = 1 ] && timeout 200 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused --profile "$R/prof" | tee "$R/blocks.jsonl"
+[ "$PROFILE" = 1 ] && "$PY" scripts/trace_summary.py "$R"/prof/trace_pair_auto.json "$R"/prof/trace_pair_torch.json --top 22 | tee "$R/trace_summary.txt"
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 bench() {  # bench NAME FLAGS...
   echo "== $1"; local name=$1; shift
@@ -28,7 +29,7 @@ for k in auto torch; do bench "b64_$k" --batch 64 --samples 3 --iters 3 --varian
 for k in auto torch; do bench "b1_$k" --samples 10 --iters 10 --variants unguided,both --kernels $k --breakdown 1; done
 # Where a guided batch-1 sample's extra time goes: one profiled sample of each variant.
 mkdir -p "$R/prof1"
-bench b1_profile --samples 2 --iters 3 --variants unguided,both --profile "$R/prof1" > /dev/null
-"$PY" scripts/trace_summary.py "$R"/prof1/trace_unguided.json "$R"/prof1/trace_both.json --top 25 | tee "$R/trace_b1.txt"
+[ "$PROFILE" = 1 ] && bench b1_profile --samples 2 --iters 3 --variants unguided,both --profile "$R/prof1" > /dev/null
+[ "$PROFILE" = 1 ] && "$PY" scripts/trace_summary.py "$R"/prof1/trace_unguided.json "$R"/prof1/trace_both.json --top 25 | tee "$R/trace_b1.txt"
 rm -f "$R"/prof1/*.json  # large; the summary is kept
 tar -C "$OUT" -czf "$OUT/kernels.tar.gz" kernels

@@ -60,10 +60,9 @@ torch::Tensor AdaLNImpl::modulate(const torch::Tensor& normed, const torch::Tens
   return out.view({N, T, D});
 }
 
-std::pair<torch::Tensor, torch::Tensor> AdaLNImpl::scale_shift(const torch::Tensor& silu_emb) {
-  auto& lin = *emb_layers[1]->as<torch::nn::Linear>();
-  auto ss = torch::addmm(lin.bias, silu_emb, lin.weight.t());  // (B, 2D): [scale | shift]
-  return {ss.narrow(1, 0, latent_dim), ss.narrow(1, latent_dim, latent_dim)};
+std::pair<torch::Tensor, torch::Tensor> AdaLNImpl::scale_shift(const torch::Tensor& emb) {
+  auto ss = emb_layers->forward(emb).chunk(2, -1);  // scale, shift: (B, D) each
+  return {(1 + ss[0]).contiguous(), ss[1].contiguous()};
 }
 
 namespace {
@@ -126,9 +125,8 @@ torch::Tensor FFNImpl::forward_projected(const torch::Tensor& x, const torch::Te
   return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
 }
 
-torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn, bool tanh_gelu) {
-  auto hidden = tanh_gelu && !is_training() ? lf::kernels::linear_gelu_tanh(linear1, xn)  // (N, T, ff)
-                                            : torch::gelu(lf::kernels::fast_linear(linear1, xn));
+torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn) {
+  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, xn));  // (N, T, ff)
   if (is_training()) hidden = dropout(hidden);
   return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
 }
@@ -176,10 +174,9 @@ torch::Tensor TransformerBlockImpl::forward_pair_fused(const torch::Tensor& x, c
   auto& sa = *sa_block;
   auto& ca = *ca_block;
   const auto bf16 = x.options().dtype(torch::kBFloat16);
-  const auto silu_emb = torch::silu(emb);  // (B, E): the input of all four AdaLN linears
   auto modulation = [&](AdaLNImpl& norm) {
-    auto [scale, shift] = norm.scale_shift(silu_emb);  // (B, D) views each
-    return Modulation{scale, shift, torch::empty(x.sizes(), bf16)};
+    auto [scale1p, shift] = norm.scale_shift(emb);  // (B, D) each
+    return Modulation{scale1p, shift, torch::empty(x.sizes(), bf16)};
   };
   // x -> sa's AdaLN (xn) and xf_norm's, persons swapped (xf): (2B, T, D) bf16 each.
   const auto xn = modulation(*sa.norm), xf = modulation(*ca.xf_norm);
@@ -193,7 +190,7 @@ torch::Tensor TransformerBlockImpl::forward_pair_fused(const torch::Tensor& x, c
   auto h2 = torch::empty_like(x);
   const auto f = modulation(*ffn->norm);
   fused_adaln(h1, o2, h2, f, {}, kAdaLNEps);
-  return lf::kernels::residual_add(h2, ffn->forward_modulated(f.out, /*tanh_gelu=*/true));  // (2B, T, D) fp32
+  return lf::kernels::residual_add(h2, ffn->forward_modulated(f.out));  // (2B, T, D) fp32
 }
 
 }  // namespace lf::model

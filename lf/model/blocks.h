@@ -39,9 +39,8 @@ class AdaLNImpl : public torch::nn::Module {
   /// math is rounded to `dtype` on store); the values are those of forward() + .to(dtype), bit for bit.
   torch::Tensor modulate(const torch::Tensor& normed, const torch::Tensor& emb, c10::ScalarType dtype,
                          bool swap_persons = false);
-  /// For lf's fused kernel (lf/kernels/fused_ops.h): (scale, shift), (B, D) fp32 views of one
-  /// product emb_layers.1(silu_emb), given silu_emb = SiLU(emb) (B, E) computed once for the block.
-  std::pair<torch::Tensor, torch::Tensor> scale_shift(const torch::Tensor& silu_emb);
+  /// For lf's fused kernel (lf/kernels/fused_ops.h): (1 + scale, shift), each (B, D) fp32 contiguous.
+  std::pair<torch::Tensor, torch::Tensor> scale_shift(const torch::Tensor& emb);
   int64_t latent_dim;
   torch::nn::Sequential emb_layers{nullptr};
 };
@@ -94,8 +93,7 @@ class FFNImpl : public torch::nn::Module {
   /// forward() in linear2's dtype (no cast back), the AdaLN written in linear1's.
   torch::Tensor forward_projected(const torch::Tensor& x, const torch::Tensor& emb);
   /// The layers after the AdaLN: xn = norm(x, emb) in linear1's dtype -> (N, T, D) in linear2's.
-  /// tanh_gelu (lf's kernels): linear1 and GELU's tanh form as one product (fused_ops.h).
-  torch::Tensor forward_modulated(const torch::Tensor& xn, bool tanh_gelu = false);
+  torch::Tensor forward_modulated(const torch::Tensor& xn);
   AdaLN norm{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
   torch::nn::Dropout dropout{nullptr};
@@ -118,8 +116,7 @@ class TransformerBlockImpl : public torch::nn::Module {
   /// Inference fast mode on CUDA (inference.kernels: auto, set by apply_inference): forward_pair
   /// runs its three AdaLNs through lf's fused kernel (lf/kernels/fused_ops.h) where it applies: one
   /// pass for the block input's two modulations, one each for the residual add + AdaLN after the
-  /// two attentions; the feed-forward's first product and GELU (tanh form) in one cuBLASLt call.
-  /// Not bit for bit (a two-pass LayerNorm in registers, GELU's tanh form): within bf16's rounding.
+  /// two attentions. Not bit for bit (a two-pass LayerNorm in registers): within bf16's rounding.
   bool lf_kernels = false;
   VanillaSelfAttention sa_block{nullptr};
   VanillaCrossAttention ca_block{nullptr};

@@ -45,27 +45,24 @@ TEST_F(FusedAdaLN, ResidualAddLayerNormAndBothModulationsAreLibTorchsWithinOneBf
     auto f32 = torch::TensorOptions().device(dev);
     auto x = torch::randn({2 * kB, kT, D}, f32) * 3 + 0.5;  // (2B, T, D): [a; b]
     auto res = torch::randn({2 * kB, kT, D}, f32).to(torch::kBFloat16);
-    // As the AdaLN linear writes them: scale and shift the two halves of one (B, 2D) product.
-    auto ss1 = torch::randn({kB, 2 * D}, f32), ss2 = torch::randn({kB, 2 * D}, f32);
-    Modulation m1{ss1.narrow(1, 0, D), ss1.narrow(1, D, D), torch::full_like(res, NAN)};
-    Modulation m2{ss2.narrow(1, 0, D), ss2.narrow(1, D, D), torch::full_like(res, NAN)};
+    Modulation m1{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
+    Modulation m2{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
     auto h = torch::full_like(x, NAN);
     torch::NoGradGuard ng;
     lf::kernels::fused_adaln(x, res, h, m1, m2, lf::model::kAdaLNEps);
     auto want_h = x + res.to(torch::kFloat);
     EXPECT_TRUE(torch::equal(h, want_h)) << "D " << D << ": h = x + residual, in fp32";
     auto n = lf::model::adaln_normalise(want_h).view({2, kB, kT, D});
-    auto s1 = (1 + m1.scale).view({1, kB, 1, D}), s2 = (1 + m2.scale).view({1, kB, 1, D});
-    auto want1 = torch::addcmul(m1.shift.reshape({1, kB, 1, D}), n, s1).view({2 * kB, kT, D});
+    auto want1 = torch::addcmul(m1.shift.view({1, kB, 1, D}), n, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
     auto swapped = torch::cat({n.select(0, 1).unsqueeze(0), n.select(0, 0).unsqueeze(0)}, 0);
-    auto want2 = torch::addcmul(m2.shift.reshape({1, kB, 1, D}), swapped, s2).view({2 * kB, kT, D});
+    auto want2 = torch::addcmul(m2.shift.view({1, kB, 1, D}), swapped, m2.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
     expect_one_rounding(m1.out, want1, fmt::format("D {}: the first modulation", D));
     expect_one_rounding(m2.out, want2, fmt::format("D {}: the second modulation, persons swapped", D));
     // Without a residual the kernel normalises x itself and writes one output.
-    Modulation m3{m1.scale, m1.shift, torch::full_like(res, NAN)};
+    Modulation m3{m1.scale1p, m1.shift, torch::full_like(res, NAN)};
     lf::kernels::fused_adaln(x, {}, {}, m3, {}, lf::model::kAdaLNEps);
     auto n0 = lf::model::adaln_normalise(x).view({2, kB, kT, D});
-    expect_one_rounding(m3.out, torch::addcmul(m1.shift.reshape({1, kB, 1, D}), n0, s1).view({2 * kB, kT, D}),
+    expect_one_rounding(m3.out, torch::addcmul(m1.shift.view({1, kB, 1, D}), n0, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D}),
                         fmt::format("D {}: no residual", D));
     // The block's last residual add: the same fp32 sums as LibTorch's mixed-dtype add.
     EXPECT_TRUE(torch::equal(lf::kernels::residual_add(x, res), want_h)) << "D " << D << ": residual_add";
@@ -185,24 +182,6 @@ TEST_F(FusedAdaLN, TheZeroSlotAfterFlashAndCudnnIsTheConcatenatedSlotWithinBf16)
   mha->options.lse_zero_slot(true);
   auto lse_slot = mha->forward(qb, kvb).to(torch::kFloat);
   EXPECT_LT(((lse_slot - exact).norm() / exact.norm()).item<double>(), 2 * e_cat + 2e-3);
-}
-
-// The feed-forward's first product with GELU in the product's epilogue: cuBLASLt's (the tanh form)
-// on CUDA, ATen's exact erf GELU after the product elsewhere; either is within the tanh form's
-// bound (4.7e-4) of both forms.
-TEST(FastLinear, TheGeluEpilogueIsTheTanhFormWithinItsBoundOfTheExactGelu) {
-  torch::manual_seed(3);
-  auto dev = torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
-  torch::nn::Linear lin(64, 96);
-  lin->to(dev);
-  auto x = torch::randn({2, 7, 64}, dev) * 2;
-  torch::NoGradGuard ng;
-  auto y = lf::kernels::linear_gelu_tanh(lin, x);                                  // (2, 7, 96)
-  auto pre = lin->forward(x);
-  EXPECT_EQ(y.sizes(), pre.sizes());
-  EXPECT_LT((y - torch::gelu(pre, "tanh")).abs().max().item<double>(), 5e-4);
-  EXPECT_LT((y - torch::gelu(pre)).abs().max().item<double>(), 5e-4);  // the tanh form's largest error: 4.7e-4
-  EXPECT_GT((y - pre).abs().max().item<double>(), 0.1);                 // GELU was applied
 }
 
 TEST(FastLinear, Bf16LayersRunAtensLinearAndFp32LayersTheModuleBitForBit) {
