@@ -20,7 +20,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
-#include <set>
 #include <vector>
 
 #include "lf/core/allocator.h"
@@ -29,7 +28,6 @@
 #include "lf/core/random.h"
 #include "lf/core/shapes.h"
 #include "lf/core/timer.h"
-#include "lf/kernels/fused_ops.h"
 #include "lf/model/inference.h"
 #include "lf/model/intergen.h"
 

@@ -81,7 +81,6 @@ void fused_adaln(const torch::Tensor& x, const torch::Tensor& residual, const to
   a.dim = static_cast<int>(D);
   a.frames = static_cast<int>(T);
   a.batch = static_cast<int>(B);
-  a.persons = static_cast<int>(N / B);
   a.eps = static_cast<float>(eps);
   a.scale1 = first.scale1p.data_ptr<float>();
   a.shift1 = first.shift.data_ptr<float>();

@@ -119,10 +119,7 @@ torch::Tensor FFNImpl::forward(const torch::Tensor& x, const torch::Tensor& emb)
 }
 
 torch::Tensor FFNImpl::forward_projected(const torch::Tensor& x, const torch::Tensor& emb) {
-  auto xn = norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type());
-  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, xn));    // (N, T, ff)
-  if (is_training()) hidden = dropout(hidden);
-  return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
+  return forward_modulated(norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type()));
 }
 
 torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn) {

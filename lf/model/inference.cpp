@@ -18,7 +18,8 @@ void InferenceConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("cuda_graph", cuda_graph, {"CUDA: capture each denoiser call once per shape and replay it every step"});
   v.field("kernels", kernels,
           {"fast mode on CUDA: auto (lf's fused residual-add/LayerNorm/AdaLN kernel where built, the attention's "
-           "zero slot applied after one flash call), torch (LibTorch's ops only)", {}, {"auto", "torch"}});
+           "zero slot applied after one cuDNN/flash call with libtorch >= 2.5), torch (LibTorch's ops only)", {},
+           {"auto", "torch"}});
 }
 
 void InferenceConfig::validate() const {
@@ -68,7 +69,7 @@ InferencePlan apply_inference(InterGen& net, const InferenceConfig& cfg, torch::
 
   const bool fast_cuda = cfg.kernels == "auto" && plan.compute_dtype == torch::kBFloat16 && device.is_cuda();
   plan.lf_kernels = fast_cuda && lf::kernels::lf_kernels_built();
-  plan.flash_zero_slot = fast_cuda && plan.fused_attention;
+  plan.flash_zero_slot = fast_cuda && plan.fused_attention && LF_HAVE_SDPA_LSE;
   if (fast_cuda && !lf::kernels::lf_kernels_built())
     plan.notes.push_back("inference.kernels: this build has no lf CUDA kernels (no nvcc at configure time); "
                          "the AdaLNs run LibTorch's ops");

@@ -12,8 +12,9 @@
 //                    On CPUs with AVX512-BF16/AMX oneDNN runs these products several times faster.
 //   kernels auto     (fast mode, CUDA, outside autograd) the blocks' residual add + LayerNorm +
 //                    AdaLN modulations run as lf's fused kernel (lf/kernels/fused_ops.h, where the
-//                    build has nvcc), and the attention's zero slot is applied after one flash
-//                    call instead of being copied onto K and V; `torch` keeps LibTorch's ops only.
+//                    build has nvcc), and the attention's zero slot is applied after one cuDNN or
+//                    flash call (libtorch >= 2.5) instead of being copied onto K and V; `torch`
+//                    keeps LibTorch's ops only.
 // Deviations from exact fp32 are measured in docs/benchmarks.md ("Inference modes").
 #pragma once
 
@@ -44,7 +45,7 @@ struct InferencePlan {
   bool tf32 = false;
   bool cuda_graph = false;          ///< requested and possible on this device and build
   bool lf_kernels = false;          ///< the blocks' AdaLNs run lf's fused CUDA kernel (lf/kernels/fused_ops.h)
-  bool flash_zero_slot = false;     ///< the zero key/value slot as out * sigmoid(logsumexp) (flash attention)
+  bool flash_zero_slot = false;     ///< the zero key/value slot as out * sigmoid(logsumexp) after a cuDNN/flash call
   std::vector<std::string> notes;   ///< e.g. "attention: fused requested, this libtorch has none"
 };
 

@@ -222,7 +222,7 @@ TEST(InferenceKernels, TheSwitchIsValidatedAndOnlyActsInFastModeOnCuda) {
   plan = lf::model::apply_inference(net, cfg, torch::kCUDA);
   EXPECT_EQ(plan.lf_kernels, lf::kernels::lf_kernels_built());
   EXPECT_EQ(blocks_flag(), plan.lf_kernels);
-  EXPECT_EQ(plan.flash_zero_slot, lf::text::fused_attention_available());
+  EXPECT_EQ(plan.flash_zero_slot, lf::text::fused_attention_available() && LF_HAVE_SDPA_LSE);
   cfg.kernels = "torch";
   plan = lf::model::apply_inference(net, cfg, torch::kCUDA);
   EXPECT_FALSE(plan.lf_kernels || plan.flash_zero_slot || blocks_flag());

@@ -26,7 +26,6 @@ struct AdaLNArgs {
   int dim = 0;
   int frames = 0;
   int batch = 0;
-  int persons = 0;
   float eps = 0;
   const float* scale1 = nullptr;
   const float* shift1 = nullptr;
@@ -36,7 +35,7 @@ struct AdaLNArgs {
   void* out2 = nullptr;            ///< bf16, persons swapped, or null
 };
 
-/// Whether the kernel is compiled for this width (multiples of 128 up to 2048: 128, 256, 512, 1024, 2048).
+/// Whether the kernel is compiled for this width (128, 256, 512, 1024 or 2048).
 bool adaln_dim_supported(int dim);
 
 /// Launches on `stream` (capturable in a CUDA graph); returns the launch's error code.
