@@ -108,12 +108,10 @@ int main(int argc, char** argv) {
     auto emb = lf::randn({Bc, D}, gen, dev);            // (Bc, D)
     auto& blocks = *net->decoder->net->blocks;
     auto stack = [&](bool pair) {
+      if (pair) return net->decoder->net->forward_blocks(h, emb, {});  // the denoiser's own path
       auto x = h;
-      for (const auto& m : blocks) {
-        auto* b = m->as<lf::model::TransformerBlockImpl>();
-        x = pair ? b->forward_pair(x, emb, {})
-                 : b->forward(x, torch::cat({x.narrow(0, Bc, Bc), x.narrow(0, 0, Bc)}, 0), emb, {});
-      }
+      for (const auto& m : blocks)
+        x = m->as<lf::model::TransformerBlockImpl>()->forward(x, torch::cat({x.narrow(0, Bc, Bc), x.narrow(0, 0, Bc)}, 0), emb, {});
       return x;  // (2Bc, T, D)
     };
     const double general = timed(dev, warmup, iters, [&] { stack(false); });

@@ -40,10 +40,12 @@ void check_launch(cudaError_t err, const char* what) {
 
 void check_modulation(const Modulation& m, const torch::Tensor& x, int64_t B, const char* what) {
   const int64_t D = x.size(2);
-  LF_INTERNAL_ASSERT(m.scale1p.is_contiguous() && m.shift.is_contiguous() && m.scale1p.scalar_type() == torch::kFloat &&
-                         m.shift.scalar_type() == torch::kFloat && m.scale1p.numel() == B * D &&
-                         m.shift.numel() == B * D,
-                     "fused_adaln: {}'s scale/shift must be ({}, {}) fp32 contiguous", what, B, D);
+  auto rows_ok = [&](const torch::Tensor& t) {
+    return t.dim() == 2 && t.size(0) == B && t.size(1) == D && t.stride(1) == 1 && t.stride(0) % 4 == 0 &&
+           t.scalar_type() == torch::kFloat && aligned(t) && t.device() == x.device();
+  };
+  LF_INTERNAL_ASSERT(rows_ok(m.scale) && rows_ok(m.shift) && m.scale.stride(0) == m.shift.stride(0),
+                     "fused_adaln: {}'s scale/shift must be ({}, {}) fp32 rows with one row stride", what, B, D);
   LF_INTERNAL_ASSERT(m.out.sizes() == x.sizes() && m.out.scalar_type() == torch::kBFloat16 && m.out.is_contiguous() &&
                          aligned(m.out) && m.out.device() == x.device(),
                      "fused_adaln: {}'s output must be bf16 contiguous, shaped as x", what);
@@ -59,7 +61,7 @@ void fused_adaln(const torch::Tensor& x, const torch::Tensor& residual, const to
                  const Modulation& first, const Modulation& second, double eps) {
   const bool two = second.out.defined();
   LF_INTERNAL_ASSERT(fused_adaln_applies(x, two), "fused_adaln: does not apply to this state");
-  const int64_t N = x.size(0), T = x.size(1), D = x.size(2), B = first.scale1p.size(0);
+  const int64_t N = x.size(0), T = x.size(1), D = x.size(2), B = first.scale.size(0);
   LF_INTERNAL_ASSERT(B > 0 && N % B == 0, "fused_adaln: {} rows for {} samples", N, B);
   check_modulation(first, x, B, "the first modulation");
   if (two) {
@@ -82,11 +84,13 @@ void fused_adaln(const torch::Tensor& x, const torch::Tensor& residual, const to
   a.frames = static_cast<int>(T);
   a.batch = static_cast<int>(B);
   a.eps = static_cast<float>(eps);
-  a.scale1 = first.scale1p.data_ptr<float>();
+  a.mod_stride = first.scale.stride(0);
+  a.scale1 = first.scale.data_ptr<float>();
   a.shift1 = first.shift.data_ptr<float>();
   a.out1 = first.out.data_ptr();
   if (two) {
-    a.scale2 = second.scale1p.data_ptr<float>();
+    LF_INTERNAL_ASSERT(second.scale.stride(0) == a.mod_stride, "fused_adaln: the two modulations' row strides differ");
+    a.scale2 = second.scale.data_ptr<float>();
     a.shift2 = second.shift.data_ptr<float>();
     a.out2 = second.out.data_ptr();
   }
@@ -135,6 +139,15 @@ torch::Tensor zero_slot_scale(const torch::Tensor& o, const torch::Tensor& lse) 
 torch::Tensor fast_linear(const torch::nn::Linear& m, const torch::Tensor& x) {
   if (m->weight.scalar_type() == torch::kBFloat16) return torch::linear(x, m->weight, m->bias);
   return torch::nn::functional::linear(x, m->weight, m->bias);  // what LinearImpl::forward runs
+}
+
+torch::Tensor linear_gelu_tanh(const torch::nn::Linear& m, const torch::Tensor& x) {
+  LF_INTERNAL_ASSERT(x.is_contiguous() && x.size(-1) == m->weight.size(1), "linear_gelu_tanh: x must be contiguous (..., {})",
+                     m->weight.size(1));
+  auto sizes = x.sizes().vec();
+  auto y = at::_addmm_activation(m->bias, x.view({-1, sizes.back()}), m->weight.t(), 1, 1, /*use_gelu=*/true);
+  sizes.back() = m->weight.size(0);
+  return y.view(sizes);  // (..., out)
 }
 
 torch::Tensor residual_add(const torch::Tensor& h, const torch::Tensor& branch) {

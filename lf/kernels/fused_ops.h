@@ -19,9 +19,11 @@ namespace lf::kernels {
 /// Whether this build has lf's CUDA kernels.
 bool lf_kernels_built();
 
-/// A modulation: (1 + scale) and shift, each (B, D) fp32 contiguous; out (k*B, T, D) bf16.
+/// A modulation: scale and shift (AdaLN's x * (1 + scale) + shift), each (B, D) fp32 with unit
+/// column stride and the same row stride (e.g. the two halves of the AdaLN linear's (B, 2D)
+/// output); out (k*B, T, D) bf16.
 struct Modulation {
-  torch::Tensor scale1p, shift, out;
+  torch::Tensor scale, shift, out;
 };
 
 /// Whether fused_adaln takes x (k*B, T, D) fp32 here: a build with the kernels, x contiguous on
@@ -43,6 +45,12 @@ torch::Tensor zero_slot_scale(const torch::Tensor& o, const torch::Tensor& lse);
 /// takes cuBLASLt's bias epilogue, where the C++ frontend's Linear runs a matmul and then a separate
 /// bias add over the whole output. fp32 layers (exact mode, training) run m(x) unchanged.
 torch::Tensor fast_linear(const torch::nn::Linear& m, const torch::Tensor& x);
+
+/// GELU(m(x)) as one product with a bias + GELU epilogue (at::_addmm_activation): on CUDA
+/// cuBLASLt's epilogue, GELU's tanh form, within 4.7e-4 of the exact erf form everywhere (mean
+/// 1e-4), 25 times under bf16's rounding of the stored activations; where cuBLASLt does not take it
+/// ATen applies the exact GELU after the product. x (..., in) contiguous -> (..., out). Fast mode only.
+torch::Tensor linear_gelu_tanh(const torch::nn::Linear& m, const torch::Tensor& x);
 
 /// How many times lf's AdaLN kernel was launched in this process (tests: that a path ran).
 int64_t fused_adaln_launches();

@@ -15,8 +15,8 @@ void zero_parameters(torch::nn::Module& m) {
 }
 
 AdaLNImpl::AdaLNImpl(int64_t latent, int64_t embed_dim) : latent_dim(latent) {
-  emb_layers = register_module(
-      "emb_layers", torch::nn::Sequential(torch::nn::SiLU(), torch::nn::Linear(embed_dim, 2 * latent)));
+  emb_linear = torch::nn::Linear(embed_dim, 2 * latent);
+  emb_layers = register_module("emb_layers", torch::nn::Sequential(torch::nn::SiLU(), emb_linear));
   zero_parameters(*emb_layers);  // zero_module() as upstream: the block starts as identity
 }
 
@@ -58,11 +58,6 @@ torch::Tensor AdaLNImpl::modulate(const torch::Tensor& normed, const torch::Tens
     }
   }
   return out.view({N, T, D});
-}
-
-std::pair<torch::Tensor, torch::Tensor> AdaLNImpl::scale_shift(const torch::Tensor& emb) {
-  auto ss = emb_layers->forward(emb).chunk(2, -1);  // scale, shift: (B, D) each
-  return {(1 + ss[0]).contiguous(), ss[1].contiguous()};
 }
 
 namespace {
@@ -122,8 +117,9 @@ torch::Tensor FFNImpl::forward_projected(const torch::Tensor& x, const torch::Te
   return forward_modulated(norm->modulate(adaln_normalise(x), emb, linear1->weight.scalar_type()));
 }
 
-torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn) {
-  auto hidden = torch::gelu(lf::kernels::fast_linear(linear1, xn));  // (N, T, ff)
+torch::Tensor FFNImpl::forward_modulated(const torch::Tensor& xn, bool tanh_gelu) {
+  auto hidden = tanh_gelu && !is_training() ? lf::kernels::linear_gelu_tanh(linear1, xn)  // (N, T, ff)
+                                            : torch::gelu(lf::kernels::fast_linear(linear1, xn));
   if (is_training()) hidden = dropout(hidden);
   return lf::kernels::fast_linear(linear2, hidden.to(linear2->weight.scalar_type()));  // (N, T, D), linear2's dtype
 }
@@ -145,10 +141,13 @@ torch::Tensor TransformerBlockImpl::forward_pair(const torch::Tensor& x, const t
                                                  const torch::Tensor& key_padding_mask) {
   LF_INTERNAL_ASSERT(x.size(0) == 2 * emb.size(0), "TransformerBlock::forward_pair: {} rows for {} samples",
                      x.size(0), emb.size(0));
+  if (fused_pair_applies(x)) {
+    auto [h2, branch] = forward_pair_fused(x, {}, pair_modulations(emb), key_padding_mask);
+    return lf::kernels::residual_add(h2, branch);  // (2B, T, D) fp32
+  }
   // x is normalised once: the self-attention's AdaLN and the cross-attention's xf_norm (the other
   // person's block input) both start from it. Each branch comes back in its layers' dtype; adding it
   // to the fp32 residual upcasts it exactly.
-  if (lf_kernels && fused_pair_applies(x)) return forward_pair_fused(x, emb, key_padding_mask);
   auto& sa = *sa_block;
   auto normed = adaln_normalise(x);                                                // (2B, T, D)
   auto xn = sa.norm->modulate(normed, emb, sa.attention->in_proj_weight.scalar_type());
@@ -157,37 +156,61 @@ torch::Tensor TransformerBlockImpl::forward_pair(const torch::Tensor& x, const t
   return h2 + ffn->forward_projected(h2, emb);
 }
 
+std::array<AdaLNImpl*, TransformerBlockImpl::kPairAdaLNs> TransformerBlockImpl::pair_adalns() const {
+  return {sa_block->norm.ptr().get(), ca_block->xf_norm.ptr().get(), ca_block->norm.ptr().get(), ffn->norm.ptr().get()};
+}
+
 bool TransformerBlockImpl::fused_pair_applies(const torch::Tensor& x) const {
   const auto bf16 = torch::kBFloat16;
-  return fused_adaln_applies(x, /*swapped_second=*/true) && sa_block->attention->in_proj_weight.scalar_type() == bf16 &&
+  return lf_kernels && fused_adaln_applies(x, /*swapped_second=*/true) &&
+         sa_block->attention->in_proj_weight.scalar_type() == bf16 &&
          sa_block->attention->out_proj->weight.scalar_type() == bf16 &&
          ca_block->attention->in_proj_weight.scalar_type() == bf16 &&
          ca_block->attention->out_proj->weight.scalar_type() == bf16 && ffn->linear1->weight.scalar_type() == bf16 &&
          ffn->linear2->weight.scalar_type() == bf16;
 }
 
-torch::Tensor TransformerBlockImpl::forward_pair_fused(const torch::Tensor& x, const torch::Tensor& emb,
-                                                       const torch::Tensor& key_padding_mask) {
+TransformerBlockImpl::PairModulations TransformerBlockImpl::pair_modulations(const torch::Tensor& emb) {
+  const auto silu_emb = torch::silu(emb);  // (B, E): the input of all four AdaLN linears
+  PairModulations out;
+  const auto adalns = pair_adalns();
+  for (size_t j = 0; j < kPairAdaLNs; ++j) {
+    const auto& lin = adalns[j]->emb_linear;
+    out[j] = torch::addmm(lin->bias, silu_emb, lin->weight.t());  // (B, 2D): [scale | shift]
+  }
+  return out;
+}
+
+std::pair<torch::Tensor, torch::Tensor> TransformerBlockImpl::forward_pair_fused(const torch::Tensor& x,
+                                                                                 const torch::Tensor& pending,
+                                                                                 const PairModulations& mods,
+                                                                                 const torch::Tensor& key_padding_mask) {
   auto& sa = *sa_block;
   auto& ca = *ca_block;
+  const int64_t D = x.size(2);
   const auto bf16 = x.options().dtype(torch::kBFloat16);
-  auto modulation = [&](AdaLNImpl& norm) {
-    auto [scale1p, shift] = norm.scale_shift(emb);  // (B, D) each
-    return Modulation{scale1p, shift, torch::empty(x.sizes(), bf16)};
+  auto modulation = [&](const torch::Tensor& ss) {  // ss (B, 2D): scale, shift as views of it
+    return Modulation{ss.narrow(1, 0, D), ss.narrow(1, D, D), torch::empty(x.sizes(), bf16)};
   };
-  // x -> sa's AdaLN (xn) and xf_norm's, persons swapped (xf): (2B, T, D) bf16 each.
-  const auto xn = modulation(*sa.norm), xf = modulation(*ca.xf_norm);
-  fused_adaln(x, {}, {}, xn, xf, kAdaLNEps);
+  // h0 = x (+ pending) -> sa's AdaLN (xn) and xf_norm's, persons swapped (xf): (2B, T, D) bf16 each.
+  const auto xn = modulation(mods[0]), xf = modulation(mods[1]);
+  auto h0 = x;
+  if (pending.defined()) {
+    h0 = torch::empty_like(x);
+    fused_adaln(x, pending, h0, xn, xf, kAdaLNEps);
+  } else {
+    fused_adaln(x, {}, {}, xn, xf, kAdaLNEps);
+  }
   auto o1 = sa.attention->forward_projected(xn.out, xn.out, key_padding_mask);  // (2B, T, D) bf16
-  // h1 = x + o1 (fp32) and ca's AdaLN of it (q).
+  // h1 = h0 + o1 (fp32) and ca's AdaLN of it (q).
   auto h1 = torch::empty_like(x);
-  const auto q = modulation(*ca.norm);
-  fused_adaln(x, o1, h1, q, {}, kAdaLNEps);
+  const auto q = modulation(mods[2]);
+  fused_adaln(h0, o1, h1, q, {}, kAdaLNEps);
   auto o2 = ca.attention->forward_projected(q.out, xf.out, key_padding_mask);   // (2B, T, D) bf16
   auto h2 = torch::empty_like(x);
-  const auto f = modulation(*ffn->norm);
+  const auto f = modulation(mods[3]);
   fused_adaln(h1, o2, h2, f, {}, kAdaLNEps);
-  return lf::kernels::residual_add(h2, ffn->forward_modulated(f.out));  // (2B, T, D) fp32
+  return {h2, ffn->forward_modulated(f.out, /*tanh_gelu=*/true)};  // (2B, T, D) fp32, (2B, T, D) bf16
 }
 
 }  // namespace lf::model

@@ -10,6 +10,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <cstdint>
 #include <utility>
 
@@ -39,10 +40,10 @@ class AdaLNImpl : public torch::nn::Module {
   /// math is rounded to `dtype` on store); the values are those of forward() + .to(dtype), bit for bit.
   torch::Tensor modulate(const torch::Tensor& normed, const torch::Tensor& emb, c10::ScalarType dtype,
                          bool swap_persons = false);
-  /// For lf's fused kernel (lf/kernels/fused_ops.h): (1 + scale, shift), each (B, D) fp32 contiguous.
-  std::pair<torch::Tensor, torch::Tensor> scale_shift(const torch::Tensor& emb);
   int64_t latent_dim;
   torch::nn::Sequential emb_layers{nullptr};
+  /// emb_layers.1, the same module (registered there only): [scale | shift] = emb_linear(SiLU(emb)).
+  torch::nn::Linear emb_linear{nullptr};
 };
 TORCH_MODULE(AdaLN);
 
@@ -93,7 +94,8 @@ class FFNImpl : public torch::nn::Module {
   /// forward() in linear2's dtype (no cast back), the AdaLN written in linear1's.
   torch::Tensor forward_projected(const torch::Tensor& x, const torch::Tensor& emb);
   /// The layers after the AdaLN: xn = norm(x, emb) in linear1's dtype -> (N, T, D) in linear2's.
-  torch::Tensor forward_modulated(const torch::Tensor& xn);
+  /// tanh_gelu (lf's kernels): linear1 and GELU's tanh form as one product (fused_ops.h).
+  torch::Tensor forward_modulated(const torch::Tensor& xn, bool tanh_gelu = false);
   AdaLN norm{nullptr};
   torch::nn::Linear linear1{nullptr}, linear2{nullptr};
   torch::nn::Dropout dropout{nullptr};
@@ -116,16 +118,30 @@ class TransformerBlockImpl : public torch::nn::Module {
   /// Inference fast mode on CUDA (inference.kernels: auto, set by apply_inference): forward_pair
   /// runs its three AdaLNs through lf's fused kernel (lf/kernels/fused_ops.h) where it applies: one
   /// pass for the block input's two modulations, one each for the residual add + AdaLN after the
-  /// two attentions. Not bit for bit (a two-pass LayerNorm in registers): within bf16's rounding.
+  /// two attentions; the feed-forward's first product and GELU (tanh form) in one cuBLASLt call.
+  /// Not bit for bit (a two-pass LayerNorm in registers, GELU's tanh form): within bf16's rounding.
   bool lf_kernels = false;
   VanillaSelfAttention sa_block{nullptr};
   VanillaCrossAttention ca_block{nullptr};
   FFN ffn{nullptr};
 
- private:
+  /// The fused path's four AdaLNs, in its order: sa_block.norm, ca_block.xf_norm, ca_block.norm, ffn.norm.
+  static constexpr size_t kPairAdaLNs = 4;
+  using PairModulations = std::array<torch::Tensor, kPairAdaLNs>;
+  std::array<AdaLNImpl*, kPairAdaLNs> pair_adalns() const;
+  /// Whether forward_pair takes the fused path for x (2B, T, D): lf_kernels set, lf's kernel built
+  /// for x's shape and device, no autograd, every attention and feed-forward layer in bf16.
   bool fused_pair_applies(const torch::Tensor& x) const;
-  torch::Tensor forward_pair_fused(const torch::Tensor& x, const torch::Tensor& emb,
-                                   const torch::Tensor& key_padding_mask);
+  /// Each AdaLN's [scale | shift] (B, 2D) fp32 for forward_pair_fused: SiLU(emb) once, one product each.
+  PairModulations pair_modulations(const torch::Tensor& emb);
+  /// The fused path in pieces, for a stack of blocks (InterDenoiser::forward_blocks): the block's
+  /// input is x (2B, T, D) fp32 plus `pending` (bf16, the previous block's feed-forward branch, added
+  /// here by the first AdaLN pass) or x alone (pending undefined); mods as pair_modulations (or
+  /// views of one stacked product: unit column stride, one row stride). Returns {h2 (2B, T, D) fp32,
+  /// the feed-forward branch (2B, T, D) bf16}: the block's output is their sum, left to the caller.
+  std::pair<torch::Tensor, torch::Tensor> forward_pair_fused(const torch::Tensor& x, const torch::Tensor& pending,
+                                                             const PairModulations& mods,
+                                                             const torch::Tensor& key_padding_mask);
 };
 TORCH_MODULE(TransformerBlock);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "lf/core/error.h"
+#include "lf/kernels/fused_ops.h"
 
 namespace lf::model {
 namespace {
@@ -86,10 +87,56 @@ torch::Tensor InterDenoiserImpl::forward(const torch::Tensor& x, const torch::Te
     auto pad = torch::logical_not(mask > kMaskValid);  // (B, T)
     kpm = torch::cat({pad, pad}, 0);
   }
-  // Each block attends person a to b and b to a: forward(h, other = [b; a]), without the copy.
-  for (const auto& module : *blocks) h = module->as<TransformerBlockImpl>()->forward_pair(h, emb, kpm);  // (2B, T, E)
+  h = forward_blocks(h, emb, kpm);                                           // (2B, T, E)
   auto y = out(h);                                                           // (2B, T, F)
   return torch::cat({y.narrow(0, 0, B), y.narrow(0, B, B)}, -1);             // (B, T, 2F)
+}
+
+torch::Tensor InterDenoiserImpl::forward_blocks(const torch::Tensor& h, const torch::Tensor& emb,
+                                                const torch::Tensor& key_padding_mask) {
+  bool fused = !blocks->is_empty();
+  for (const auto& module : *blocks) fused = fused && module->as<TransformerBlockImpl>()->fused_pair_applies(h);
+  auto x = h;  // (2B, T, D)
+  if (!fused) {
+    // Each block attends person a to b and b to a: forward(h, other = [b; a]), without the copy.
+    for (const auto& module : *blocks) x = module->as<TransformerBlockImpl>()->forward_pair(x, emb, key_padding_mask);
+    return x;
+  }
+  const auto products = adaln_products(emb);  // (B, L * 8D)
+  const int64_t width = 2 * options.latent_dim();
+  torch::Tensor pending;  // (2B, T, D) bf16: the last block's feed-forward branch, not yet added to x
+  int64_t column = 0;
+  for (const auto& module : *blocks) {
+    TransformerBlockImpl::PairModulations mods;
+    for (auto& m : mods) m = products.narrow(1, (column++) * width, width);  // (B, 2D) views
+    std::tie(x, pending) = module->as<TransformerBlockImpl>()->forward_pair_fused(x, pending, mods, key_padding_mask);
+  }
+  return lf::kernels::residual_add(x, pending);  // (2B, T, D) fp32
+}
+
+torch::Tensor InterDenoiserImpl::adaln_products(const torch::Tensor& emb) {
+  std::vector<torch::Tensor> sources;  // weight, bias of every AdaLN linear, in the stack's order
+  for (const auto& module : *blocks)
+    for (auto* adaln : module->as<TransformerBlockImpl>()->pair_adalns()) {
+      sources.push_back(adaln->emb_linear->weight);
+      sources.push_back(adaln->emb_linear->bias);
+    }
+  std::vector<std::pair<const void*, int64_t>> signature;
+  signature.reserve(sources.size());
+  for (const auto& t : sources) signature.emplace_back(t.data_ptr(), static_cast<int64_t>(t._version()));
+  auto& st = adaln_stack_;
+  if (!st.weight.defined() || st.weight.device() != emb.device() || st.signature != signature) {
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> w, b;
+    for (size_t i = 0; i < sources.size(); i += 2) {
+      w.push_back(sources[i].detach());
+      b.push_back(sources[i + 1].detach());
+    }
+    st.weight = torch::cat(w, 0).to(emb.device());  // (L * 8D, E)
+    st.bias = torch::cat(b, 0).to(emb.device());    // (L * 8D)
+    st.signature = std::move(signature);
+  }
+  return torch::addmm(st.bias, torch::silu(emb), st.weight.t());  // (B, L * 8D)
 }
 
 InterDiffusionImpl::InterDiffusionImpl(const DenoiserOptions& o) { net = register_module("net", InterDenoiser(o)); }

@@ -9,6 +9,9 @@
 
 #include <torch/torch.h>
 
+#include <utility>
+#include <vector>
+
 #include <cstdint>
 
 #include "lf/model/blocks.h"
@@ -64,12 +67,33 @@ class InterDenoiserImpl : public torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& t, const torch::Tensor& cond,
                         const torch::Tensor& mask = {});
 
+  /// The block stack on the embedded pair h (2B, T, D) = [a; b], emb (B, D), key_padding_mask (2B, T)
+  /// or undefined -> (2B, T, D): each block's forward_pair, or, where the blocks take lf's fused
+  /// path (inference fast mode on CUDA), that path with every block's four AdaLN products in one
+  /// product (adaln_products) and each block's last residual add done by the next block's first
+  /// AdaLN pass.
+  torch::Tensor forward_blocks(const torch::Tensor& h, const torch::Tensor& emb, const torch::Tensor& key_padding_mask);
+  /// Every AdaLN's [scale | shift] of every block in one product: emb (B, D) -> (B, L * 4 * 2D) fp32,
+  /// block i's AdaLN j (TransformerBlockImpl::pair_adalns' order) at columns (4i + j) * 2D. The
+  /// weights are stacked once per device and stacked again when any of them changes (its storage
+  /// or its version counter: an in-place load or optimiser step); a stack baked into a captured
+  /// CUDA graph is not, so capture after the weights are final (the pipeline drops its graphs on
+  /// set_inference).
+  torch::Tensor adaln_products(const torch::Tensor& emb);
+
   DenoiserOptions options;
   PositionalEncoding sequence_pos_encoder{nullptr};
   TimestepEmbedder embed_timestep{nullptr};
   torch::nn::Linear motion_embed{nullptr}, text_embed{nullptr};
   torch::nn::ModuleList blocks{nullptr};
   FinalLayer out{nullptr};
+
+ private:
+  struct AdaLNStack {
+    torch::Tensor weight, bias;  ///< (L * 8D, E), (L * 8D)
+    std::vector<std::pair<const void*, int64_t>> signature;  ///< each source tensor's data and version
+  };
+  AdaLNStack adaln_stack_;  ///< not a parameter or buffer: a copy of the AdaLN linears, rebuilt on change
 };
 TORCH_MODULE(InterDenoiser);
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "lf/core/error.h"
 #include "lf/model/blocks.h"
@@ -45,24 +46,27 @@ TEST_F(FusedAdaLN, ResidualAddLayerNormAndBothModulationsAreLibTorchsWithinOneBf
     auto f32 = torch::TensorOptions().device(dev);
     auto x = torch::randn({2 * kB, kT, D}, f32) * 3 + 0.5;  // (2B, T, D): [a; b]
     auto res = torch::randn({2 * kB, kT, D}, f32).to(torch::kBFloat16);
-    Modulation m1{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
-    Modulation m2{torch::randn({kB, D}, f32) + 1, torch::randn({kB, D}, f32), torch::full_like(res, NAN)};
+    // As the AdaLN linear writes them: scale and shift the two halves of one (B, 2D) product.
+    auto ss1 = torch::randn({kB, 2 * D}, f32), ss2 = torch::randn({kB, 2 * D}, f32);
+    Modulation m1{ss1.narrow(1, 0, D), ss1.narrow(1, D, D), torch::full_like(res, NAN)};
+    Modulation m2{ss2.narrow(1, 0, D), ss2.narrow(1, D, D), torch::full_like(res, NAN)};
     auto h = torch::full_like(x, NAN);
     torch::NoGradGuard ng;
     lf::kernels::fused_adaln(x, res, h, m1, m2, lf::model::kAdaLNEps);
     auto want_h = x + res.to(torch::kFloat);
     EXPECT_TRUE(torch::equal(h, want_h)) << "D " << D << ": h = x + residual, in fp32";
     auto n = lf::model::adaln_normalise(want_h).view({2, kB, kT, D});
-    auto want1 = torch::addcmul(m1.shift.view({1, kB, 1, D}), n, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
+    auto s1 = (1 + m1.scale).view({1, kB, 1, D}), s2 = (1 + m2.scale).view({1, kB, 1, D});
+    auto want1 = torch::addcmul(m1.shift.reshape({1, kB, 1, D}), n, s1).view({2 * kB, kT, D});
     auto swapped = torch::cat({n.select(0, 1).unsqueeze(0), n.select(0, 0).unsqueeze(0)}, 0);
-    auto want2 = torch::addcmul(m2.shift.view({1, kB, 1, D}), swapped, m2.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D});
+    auto want2 = torch::addcmul(m2.shift.reshape({1, kB, 1, D}), swapped, s2).view({2 * kB, kT, D});
     expect_one_rounding(m1.out, want1, fmt::format("D {}: the first modulation", D));
     expect_one_rounding(m2.out, want2, fmt::format("D {}: the second modulation, persons swapped", D));
     // Without a residual the kernel normalises x itself and writes one output.
-    Modulation m3{m1.scale1p, m1.shift, torch::full_like(res, NAN)};
+    Modulation m3{m1.scale, m1.shift, torch::full_like(res, NAN)};
     lf::kernels::fused_adaln(x, {}, {}, m3, {}, lf::model::kAdaLNEps);
     auto n0 = lf::model::adaln_normalise(x).view({2, kB, kT, D});
-    expect_one_rounding(m3.out, torch::addcmul(m1.shift.view({1, kB, 1, D}), n0, m1.scale1p.view({1, kB, 1, D})).view({2 * kB, kT, D}),
+    expect_one_rounding(m3.out, torch::addcmul(m1.shift.reshape({1, kB, 1, D}), n0, s1).view({2 * kB, kT, D}),
                         fmt::format("D {}: no residual", D));
     // The block's last residual add: the same fp32 sums as LibTorch's mixed-dtype add.
     EXPECT_TRUE(torch::equal(lf::kernels::residual_add(x, res), want_h)) << "D " << D << ": residual_add";
@@ -112,6 +116,84 @@ TEST_F(FusedAdaLN, ABlocksPairFormWithLfKernelsIsLibTorchsWithinBf16) {
   const double rel = ((got - ref).norm() / (ref - x).norm()).item<double>();  // of the block's update
   EXPECT_LT(rel, 2e-2) << "relative to the block's update";
   EXPECT_TRUE(torch::allclose(got, ref, 5e-2, 5e-2));
+}
+
+/// A small denoiser with N(0, 0.05) weights, its attention and feed-forward layers in bf16 as
+/// inference fast mode casts them, in eval mode on `dev`.
+lf::model::InterDenoiser small_denoiser(int64_t D, int64_t layers, torch::Device dev) {
+  lf::model::InterDenoiser net(
+      lf::model::DenoiserOptions().latent_dim(D).ff_size(2 * D).num_layers(layers).num_heads(4).dropout(0).text_emb_dim(32));
+  torch::NoGradGuard ng;
+  for (auto& p : net->parameters()) p.normal_(0, 0.05);
+  for (const auto& m : *net->blocks) {
+    auto* b = m->as<lf::model::TransformerBlockImpl>();
+    for (auto* sub : {static_cast<torch::nn::Module*>(b->sa_block->attention.get()),
+                      static_cast<torch::nn::Module*>(b->ca_block->attention.get()),
+                      static_cast<torch::nn::Module*>(b->ffn->linear1.get()),
+                      static_cast<torch::nn::Module*>(b->ffn->linear2.get())})
+      for (auto& p : sub->parameters()) p.set_data(p.data().to(torch::kBFloat16));
+  }
+  net->eval();
+  net->to(dev);
+  return net;
+}
+
+/// Each AdaLN's emb_layers(emb), in adaln_products' order: (B, L * 8D).
+torch::Tensor each_adaln_product(lf::model::InterDenoiser& net, const torch::Tensor& emb) {
+  std::vector<torch::Tensor> parts;
+  for (const auto& m : *net->blocks)
+    for (auto* a : m->as<lf::model::TransformerBlockImpl>()->pair_adalns()) parts.push_back(a->emb_layers->forward(emb));
+  return torch::cat(parts, 1);
+}
+
+// The stacked product of all AdaLN linears (any device): each AdaLN's own product, and stacked
+// again after a weight changes in place or is replaced.
+TEST(AdaLNProducts, AreEachAdaLNsProductAndFollowTheWeights) {
+  torch::manual_seed(5);
+  auto net = small_denoiser(16, 2, torch::kCPU);
+  torch::NoGradGuard ng;
+  auto emb = torch::randn({3, 16});
+  auto got = net->adaln_products(emb);
+  ASSERT_EQ(got.sizes(), (std::vector<int64_t>{3, 2 * 4 * 2 * 16}));
+  EXPECT_TRUE(torch::allclose(got, each_adaln_product(net, emb), 1e-5, 1e-6));
+  auto* b1 = net->blocks[1]->as<lf::model::TransformerBlockImpl>();
+  b1->ffn->norm->emb_linear->weight.add_(0.5);  // in place: the version counter moves
+  auto after = net->adaln_products(emb);
+  EXPECT_GT((after - got).abs().max().item<double>(), 0.1);
+  EXPECT_TRUE(torch::allclose(after, each_adaln_product(net, emb), 1e-5, 1e-6));
+  b1->sa_block->norm->emb_linear->bias.set_data(torch::randn({2 * 16}));  // replaced: new storage
+  EXPECT_TRUE(torch::allclose(net->adaln_products(emb), each_adaln_product(net, emb), 1e-5, 1e-6));
+}
+
+// The denoiser's block stack with lf's kernels (the stacked AdaLN product, each block's last
+// residual add in the next block's first AdaLN pass) against LibTorch's pair form, within bf16.
+TEST_F(FusedAdaLN, TheDenoisersFusedBlockStackIsThePairFormWithinBf16) {
+  if (!kernels_here()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels (a build with nvcc)";
+  constexpr int64_t kB = 2, kT = 21, kD = 128, kLayers = 3;
+  auto net = small_denoiser(kD, kLayers, torch::kCUDA);
+  auto h = torch::randn({2 * kB, kT, kD}, torch::kCUDA);
+  auto emb = torch::randn({kB, kD}, torch::kCUDA);
+  torch::NoGradGuard ng;
+  auto set_kernels = [&](bool on) {
+    for (const auto& m : *net->blocks) m->as<lf::model::TransformerBlockImpl>()->lf_kernels = on;
+  };
+  auto run = [&](bool kernels, int64_t* launches) {
+    set_kernels(kernels);
+    const int64_t before = lf::kernels::fused_adaln_launches();
+    auto out = net->forward_blocks(h, emb, {});
+    if (launches) *launches = lf::kernels::fused_adaln_launches() - before;
+    return out;
+  };
+  int64_t launches = 0;
+  auto ref = run(false, nullptr);
+  auto got = run(true, &launches);
+  EXPECT_EQ(launches, 3 * kLayers) << "the fused path ran: 3 AdaLN passes a block";
+  EXPECT_LT(((got - ref).norm() / (ref - h).norm()).item<double>(), 2e-2) << "relative to the stack's update";
+  // A weight changed in place after a fused call: the stack follows it.
+  net->blocks[2]->as<lf::model::TransformerBlockImpl>()->ca_block->norm->emb_linear->weight.mul_(3);
+  auto ref2 = run(false, nullptr), got2 = run(true, nullptr);
+  EXPECT_GT(((ref2 - ref).norm() / (ref - h).norm()).item<double>(), 0.05) << "the change matters";
+  EXPECT_LT(((got2 - ref2).norm() / (ref2 - h).norm()).item<double>(), 2e-2);
 }
 
 // The identity behind the zero slot, on any device: softmax over [keys, one zero key] times
@@ -182,6 +264,30 @@ TEST_F(FusedAdaLN, TheZeroSlotAfterFlashAndCudnnIsTheConcatenatedSlotWithinBf16)
   mha->options.lse_zero_slot(true);
   auto lse_slot = mha->forward(qb, kvb).to(torch::kFloat);
   EXPECT_LT(((lse_slot - exact).norm() / exact.norm()).item<double>(), 2 * e_cat + 2e-3);
+}
+
+// The feed-forward's first product with GELU in the product's epilogue: cuBLASLt's (the tanh form)
+// on CUDA, ATen's exact erf GELU after the product elsewhere; either is within the tanh form's
+// bound (4.7e-4) of both forms.
+TEST(FastLinear, TheGeluEpilogueIsTheTanhFormWithinItsBoundOfTheExactGelu) {
+  torch::manual_seed(3);
+  auto dev = torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  torch::nn::Linear lin(64, 96);
+  lin->to(dev);
+  auto x = torch::randn({2, 7, 64}, dev) * 2;
+  torch::NoGradGuard ng;
+  auto y = lf::kernels::linear_gelu_tanh(lin, x);                                  // (2, 7, 96)
+  auto pre = lin->forward(x);
+  EXPECT_EQ(y.sizes(), pre.sizes());
+  EXPECT_LT((y - torch::gelu(pre, "tanh")).abs().max().item<double>(), 5e-4);
+  EXPECT_LT((y - torch::gelu(pre)).abs().max().item<double>(), 5e-4);  // the tanh form's largest error: 4.7e-4
+  EXPECT_GT((y - pre).abs().max().item<double>(), 0.1);                 // GELU was applied
+  if (!dev.is_cuda()) return;
+  // bf16, as fast mode runs it (cuBLASLt's epilogue): within a bf16 rounding of the fp32 GELU.
+  lin->to(torch::kBFloat16);
+  auto yb = lf::kernels::linear_gelu_tanh(lin, x.to(torch::kBFloat16)).to(torch::kFloat);
+  auto want = torch::gelu(lin->forward(x.to(torch::kBFloat16)).to(torch::kFloat));
+  EXPECT_LT(((yb - want).abs() - want.abs() * kBf16Step - 5e-4).max().item<double>(), 0);
 }
 
 TEST(FastLinear, Bf16LayersRunAtensLinearAndFp32LayersTheModuleBitForBit) {

@@ -76,12 +76,14 @@ __global__ void __launch_bounds__(kWarp * kRowsPerBlock) adaln_kernel(const AdaL
   const int64_t per_person = static_cast<int64_t>(a.batch) * a.frames;
   const int64_t sample = (row / a.frames) % a.batch;
   auto modulate = [&](const float* scale, const float* shift, void* out, int64_t out_row) {
-    const float4* sc = reinterpret_cast<const float4*>(scale + sample * D);
-    const float4* sh = reinterpret_cast<const float4*>(shift + sample * D);
+    const float4* sc = reinterpret_cast<const float4*>(scale + sample * a.mod_stride);
+    const float4* sh = reinterpret_cast<const float4*>(shift + sample * a.mod_stride);
     uint2* o = reinterpret_cast<uint2*>(static_cast<__nv_bfloat16*>(out) + out_row * D);
 #pragma unroll
     for (int i = 0; i < V; ++i) {
-      const float4 c = sc[i * kWarp + lane], b = sh[i * kWarp + lane];
+      float4 c = sc[i * kWarp + lane];
+      const float4 b = sh[i * kWarp + lane];
+      c.x += 1.0f, c.y += 1.0f, c.z += 1.0f, c.w += 1.0f;  // 1 + scale in fp32, as AdaLN's (1 + scale)
       o[i * kWarp + lane] = pack_bf16(fmaf(v[i].x, c.x, b.x), fmaf(v[i].y, c.y, b.y), fmaf(v[i].z, c.z, b.z),
                                       fmaf(v[i].w, c.w, b.w));
     }

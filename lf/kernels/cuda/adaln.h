@@ -14,9 +14,10 @@ namespace lf::kernels::cuda {
 /// r / (batch * frames), sample (r / frames) % batch). For each row:
 ///   h    = x + residual                        (residual bf16, optional; h stored to h_out, fp32)
 ///   n    = (h - mean(h)) / sqrt(var(h) + eps)  (biased variance, as torch.layer_norm)
-///   out1 = bf16(shift1[sample] + n * scale1[sample])        at the same row
-///   out2 = bf16(shift2[sample] + n * scale2[sample])        at the other person's row (2 persons)
-/// scale1/scale2 hold 1 + scale (fp32, (batch, dim) each, contiguous), out2 is optional.
+///   out1 = bf16(shift1[sample] + n * (1 + scale1[sample]))  at the same row
+///   out2 = bf16(shift2[sample] + n * (1 + scale2[sample]))  at the other person's row (2 persons)
+/// scale/shift: fp32 rows of `dim` values, sample s's at s * mod_stride (the AdaLN linear's (B, 2D)
+/// output read in place: scale = columns [0, D), shift = [D, 2D)); out2 is optional.
 /// Pointers to x, residual, h_out, out1, out2 must be 16-byte aligned (contiguous LibTorch tensors are).
 struct AdaLNArgs {
   const float* x = nullptr;
@@ -27,6 +28,7 @@ struct AdaLNArgs {
   int frames = 0;
   int batch = 0;
   float eps = 0;
+  int64_t mod_stride = 0;          ///< elements between two samples' scale (and shift) rows
   const float* scale1 = nullptr;
   const float* shift1 = nullptr;
   void* out1 = nullptr;            ///< bf16
