@@ -15,4 +15,4 @@ lf_add_library(guidance
     steer.cpp
     trajectory.cpp
     trajectory_io.cpp
-  DEPS lf::core lf::io lf::motion lf::diffusion)
+  DEPS lf::core lf::io lf::motion lf::diffusion lf::kernels)

@@ -122,6 +122,10 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("cuda_graph", cuda_graph,
           {"CUDA: replay each step's x0 edit (offset, skeleton and floor terms, error sums) from one captured graph "
            "(same numbers, one launch instead of a few hundred)"});
+  v.field("kernels", kernels,
+          {"CUDA: auto = each step's x0 edit as lf's one CUDA kernel where the build has it and it covers the step "
+           "(sgd, no turn term, floor term off at that step; the same numbers within fp32 rounding), else LibTorch's "
+           "ops; torch = LibTorch's ops only", {}, {"auto", "torch"}});
 }
 
 void PaceControllerConfig::validate() const {
@@ -138,6 +142,7 @@ void PaceControllerConfig::validate() const {
   check_choice("pace.opt_steps", opt_steps, {"all", "window"});
   check_choice("pace.noise", noise, {"fresh", "shift"});
   check_choice("pace.edit_velocity", edit_velocity, {"every", "final"});
+  check_choice("pace.kernels", kernels, {"auto", "torch"});
   LF_CHECK(smooth_sigma >= 0 && late_scale >= 0 && late_scale <= 1 && opt_iters >= 0 && opt_lr >= 0,
            "pace: smooth_sigma ({}), opt_iters ({}) and opt_lr ({}) must be >= 0 and late_scale ({}) in [0, 1]",
            smooth_sigma, opt_iters, opt_lr, late_scale);

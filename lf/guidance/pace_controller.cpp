@@ -218,7 +218,7 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   auto sqrt_abar = torch::full({1}, std::sqrt(s.alpha_bar), torch::TensorOptions().dtype(torch::kFloat32).device(dev));
   const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};
   TensorList out;
-  if (cfg_.cuda_graph && dev.is_cuda()) {
+  if (cfg_.cuda_graph && dev.is_cuda() && !pace_edit_is_one_kernel(cfg_, leaders_, flags, in)) {
     // Looked up once per flag combination (the process-wide key is the config's YAML form).
     const int bits = (flags.late ? 1 : 0) | (flags.edit_velocity ? 2 : 0) | (flags.body ? 4 : 0) | (flags.floor ? 8 : 0);
     auto it = graphed_edits_.find(bits);

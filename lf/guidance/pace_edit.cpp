@@ -3,11 +3,14 @@
 #include "lf/guidance/pace_edit.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include "lf/core/error.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/io/yaml_config.h"
+#include "lf/kernels/fused_ops.h"
+#include "lf/kernels/pace_ops.h"
 #include "lf/motion/bone_lengths.h"
 #include "lf/motion/features.h"
 #include "lf/motion/skeleton.h"
@@ -129,9 +132,42 @@ torch::Tensor turn_delta(const torch::Tensor& feat, const torch::Tensor& tgt, co
   return delta;
 }
 
+namespace {
+std::optional<lf::kernels::PaceEditParams> pace_kernel_params(const PaceControllerConfig& cfg,
+                                                              const std::vector<int64_t>& leaders,
+                                                              const PaceEditFlags& flags) {
+  // What lf's kernel covers: the closed-form SGD offset smoothed over frames, rigid or root, the
+  // skeleton term; the turn term, the floor term and Adam run LibTorch's ops.
+  const bool floor_runs = flags.body && cfg.floor_weight > 0 && flags.floor;
+  if (cfg.kernels != "auto" || !lf::kernels::lf_kernels_built() || cfg.optimizer != "sgd" || cfg.turn_weight > 0 ||
+      floor_runs || !(cfg.smooth_sigma > 0))
+    return std::nullopt;
+  lf::kernels::PaceEditParams p;
+  p.leaders = leaders;
+  for (size_t j = 0; j < p.parents.size(); ++j) p.parents[j] = j == 0 ? 0 : lf::motion::kParents[j];
+  p.rigid = cfg.mode == "rigid";
+  p.edit_velocity = p.rigid && flags.edit_velocity;
+  p.late = flags.late;
+  p.carry_edit = cfg.carry_edit;
+  p.keep_complement = 1.0 - std::pow(1.0 - 2.0 * cfg.opt_lr, static_cast<double>(cfg.opt_iters));  // as optimised_offset
+  p.late_scale = cfg.late_scale;
+  p.bone_weight = flags.body ? cfg.bone_weight : 0.0;
+  p.taps = lf::motion::gaussian_taps(cfg.smooth_sigma);
+  return p;
+}
+}  // namespace
+
+bool pace_edit_is_one_kernel(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
+                             const PaceEditFlags& flags, const TensorList& in) {
+  const auto p = pace_kernel_params(cfg, leaders, flags);
+  return p && lf::kernels::fused_pace_edit_applies(*p, in);
+}
+
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in) {
   LF_CHECK(in.size() == kNumInputs, "pace_edit: got {} inputs, expected {}", in.size(), kNumInputs);
+  if (const auto p = pace_kernel_params(cfg, leaders, flags); p && lf::kernels::fused_pace_edit_applies(*p, in))
+    return lf::kernels::fused_pace_edit(*p, in);
   const auto& x0_in = in[0];                                                      // (B, T, 524)
   const auto& x_t = in[1];                                                        // (B, T, 524)
   const auto& sqrt_abar = in[2];                                                  // (1)

@@ -34,6 +34,12 @@ struct PaceEditFlags {
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in);
 
+/// Whether pace_edit runs these inputs as lf's one CUDA kernel (lf/kernels/pace_ops.h; pace.kernels
+/// auto, a build with the kernels, CUDA inputs, the closed-form SGD, no turn term, no floor term at
+/// this step): then it needs no graph of its own. Elsewhere pace_edit runs LibTorch's ops.
+bool pace_edit_is_one_kernel(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
+                             const PaceEditFlags& flags, const TensorList& in);
+
 /// The turn term: feat (B, T, 262) the leader's denormalised x0, tgt (B, T, 3) its target root path
 /// (metres), frame_w (B, T, 1) 1 on constrained frames. Per frame, the yaw from the heading of the
 /// leader's own root velocity to the heading of the path's (both smoothed by turn_sigma, each weighted

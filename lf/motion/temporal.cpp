@@ -37,6 +37,14 @@ torch::Tensor kernel(double sigma, const torch::TensorOptions& opts, int64_t* ra
 
 }  // namespace
 
+std::vector<double> gaussian_taps(double sigma_frames) {
+  LF_CHECK(sigma_frames > 0 && std::isfinite(sigma_frames), "gaussian_taps: got sigma {}, expected > 0 frames",
+           sigma_frames);
+  int64_t radius = 0;
+  auto k = kernel(sigma_frames, torch::TensorOptions().dtype(torch::kFloat64), &radius).contiguous();  // (2r+1)
+  return std::vector<double>(k.data_ptr<double>(), k.data_ptr<double>() + k.numel());
+}
+
 torch::Tensor gaussian_filter(const torch::Tensor& x, double sigma_frames, int64_t dim) {
   LF_CHECK(sigma_frames >= 0 && std::isfinite(sigma_frames), "gaussian_filter: got sigma {}, expected >= 0 frames",
            sigma_frames);

@@ -7,11 +7,16 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <vector>
 
 namespace lf::motion {
 
 /// Kernel half-width in sigmas.
 constexpr double kGaussianRadiusSigmas = 3.0;
+
+/// The normalised taps gaussian_filter uses for sigma (> 0): 2r + 1 values, r = ceil(3 sigma), in
+/// float64 (the filter casts them to the data's dtype).
+std::vector<double> gaussian_taps(double sigma_frames);
 
 /// Centred Gaussian filter along `dim` (frames) with edge replication; sigma in frames (0 = a
 /// copy). Any shape and floating dtype; the kernel is normalised to sum 1, so constants and (away

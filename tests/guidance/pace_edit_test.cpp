@@ -4,11 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <vector>
 
 #include "lf/core/cuda_graph.h"
+#include "lf/core/error.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/guidance/pace_edit.h"
 #include "lf/io/npy.h"
+#include "lf/kernels/fused_ops.h"
+#include "lf/kernels/pace_ops.h"
 #include "lf/motion/features.h"
 #include "lf/motion/normalizer.h"
 #include "tests/support/testing.h"
@@ -186,6 +191,84 @@ TEST(PaceEdit, OnCudaTheGraphedEditGivesTheEagerNumbers) {
   }
   for (size_t i = 0; i < cpu.size(); ++i)  // CUDA = CPU up to float32 summation order
     EXPECT_LT((eager[i].cpu() - cpu[i]).abs().max().item<double>(), 1e-3) << "output " << i;
+}
+
+// lf's one-kernel edit (pace.kernels: auto, lf/kernels/pace_ops.h) against LibTorch's ops on the
+// same device, over the flags and config fields it covers, a batch whose samples are constrained
+// on different frames (the masked filter's edges) and two lengths (the median of an even and an
+// odd count).
+TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
+  if (!torch::cuda::is_available() || !lf::kernels::lf_kernels_built()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels";
+  const torch::Device cuda(torch::kCUDA, 0);
+  Case k;
+  torch::NoGradGuard ng;
+  // LibTorch's Gaussian filter is a cuDNN convolution, TF32 by default on Ampere and later: fp32 here.
+  struct NoTf32 {
+    bool was = at::globalContext().allowTF32CuDNN();
+    NoTf32() { at::globalContext().setAllowTF32CuDNN(false); }
+    ~NoTf32() { at::globalContext().setAllowTF32CuDNN(was); }
+  } no_tf32;
+  for (int64_t T : {kFrames, int64_t{27}}) {
+    constexpr int64_t kB = 3;
+    auto x0 = k.x0.narrow(1, 0, T).repeat({kB, 1, 1}) + 0.05 * torch::randn({kB, T, 2 * kFeatDim});  // (B, T, 524)
+    auto points = k.points.narrow(2, 0, T).repeat({kB, 1, 1, 1}) + 0.1 * torch::randn({kB, 2, T, 3});
+    auto mask = torch::rand({kB, 2, T, 3}) > 0.3;                                    // ragged per sample
+    mask.select(0, 2).narrow(1, 0, T / 2).fill_(false);                              // sample 2: the first half free
+    const TensorList in{x0.to(cuda), torch::randn_like(x0).to(cuda), torch::full({1}, kSqrtAbar).to(cuda),
+                        points.to(cuda), mask.to(cuda), k.norm.mean().to(cuda), k.norm.std().to(cuda)};
+    struct Variant { const char* what; std::vector<int64_t> leaders; PaceEditFlags flags; std::function<void(PaceControllerConfig&)> set; };
+    PaceEditFlags no_floor;
+    no_floor.floor = false;
+    PaceEditFlags late = no_floor, still = no_floor, nobody = no_floor;
+    late.late = true;
+    still.edit_velocity = false;
+    nobody.body = false;
+    const std::vector<Variant> variants{
+        {"defaults, leader 1", {0}, no_floor, [](PaceControllerConfig&) {}},
+        {"leader 2", {1}, no_floor, [](PaceControllerConfig&) {}},
+        {"both lead", {0, 1}, no_floor, [](PaceControllerConfig&) {}},
+        {"late, scaled", {0}, late, [](PaceControllerConfig& c) { c.late_scale = 0.4; }},
+        {"velocities kept", {0}, still, [](PaceControllerConfig&) {}},
+        {"no body terms", {1}, nobody, [](PaceControllerConfig&) {}},
+        {"root mode, no carry", {0}, no_floor, [](PaceControllerConfig& c) { c.mode = "root"; c.carry_edit = false; }},
+        {"sigma 2, lr 0.1, bone 0.3", {0, 1}, no_floor,
+         [](PaceControllerConfig& c) { c.smooth_sigma = 2; c.opt_lr = 0.1; c.bone_weight = 0.3; }},
+    };
+    for (const auto& v : variants) {
+      PaceControllerConfig cfg;
+      v.set(cfg);
+      auto torch_cfg = cfg;
+      torch_cfg.kernels = "torch";
+      ASSERT_TRUE(pace_edit_is_one_kernel(cfg, v.leaders, v.flags, in)) << v.what;
+      EXPECT_FALSE(pace_edit_is_one_kernel(torch_cfg, v.leaders, v.flags, in)) << v.what;
+      const int64_t before = lf::kernels::fused_pace_edit_launches();
+      const auto got = pace_edit(cfg, v.leaders, v.flags, in);
+      EXPECT_EQ(lf::kernels::fused_pace_edit_launches() - before, 1) << v.what;
+      const auto want = pace_edit(torch_cfg, v.leaders, v.flags, in);
+      const auto edit = (want[0] - in[0]).abs().max().item<double>();
+      EXPECT_GT(edit, 1e-2) << v.what << ": the edit moved x0";
+      for (size_t i = 0; i < 3; ++i) {
+        const double scale = want[i].abs().max().item<double>();
+        EXPECT_LT((got[i] - want[i]).abs().max().item<double>(), 2e-5 * scale + 1e-6)
+            << v.what << ", T " << T << ", output " << i;
+      }
+    }
+    // What the kernel leaves to LibTorch's ops.
+    PaceControllerConfig adam, turn, floor;
+    adam.optimizer = "adam";
+    turn.turn_weight = 0.5;
+    EXPECT_FALSE(pace_edit_is_one_kernel(adam, {0}, no_floor, in));
+    EXPECT_FALSE(pace_edit_is_one_kernel(turn, {0}, no_floor, in));
+    EXPECT_FALSE(pace_edit_is_one_kernel(floor, {0}, PaceEditFlags{}, in)) << "the floor term at this step";
+  }
+}
+
+TEST(PaceEdit, OffCudaTheEditIsLibTorchsOps) {
+  Case k;
+  PaceControllerConfig cfg;
+  EXPECT_FALSE(pace_edit_is_one_kernel(cfg, {0}, PaceEditFlags{}, k.inputs()));
+  cfg.kernels = "gpu";
+  EXPECT_THROW(cfg.validate(), lf::Error);
 }
 
 }  // namespace
