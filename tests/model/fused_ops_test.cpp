@@ -38,6 +38,15 @@ void expect_one_rounding(const torch::Tensor& got, const torch::Tensor& want, co
 
 struct FusedAdaLN : lf::test::SeedingFixture {};
 
+/// A block's attention and feed-forward layers in bf16, as inference fast mode casts them.
+void to_fast_layers(lf::model::TransformerBlockImpl& b) {
+  torch::NoGradGuard ng;
+  for (auto* m : {static_cast<torch::nn::Module*>(b.sa_block->attention.get()),
+                  static_cast<torch::nn::Module*>(b.ca_block->attention.get()),
+                  static_cast<torch::nn::Module*>(b.ffn->linear1.get()), static_cast<torch::nn::Module*>(b.ffn->linear2.get())})
+    for (auto& p : m->parameters()) p.set_data(p.data().to(torch::kBFloat16));
+}
+
 TEST_F(FusedAdaLN, ResidualAddLayerNormAndBothModulationsAreLibTorchsWithinOneBf16Rounding) {
   if (!kernels_here()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels (a build with nvcc)";
   const auto dev = torch::Device(torch::kCUDA);
@@ -96,11 +105,7 @@ TEST_F(FusedAdaLN, ABlocksPairFormWithLfKernelsIsLibTorchsWithinBf16) {
   {
     torch::NoGradGuard ng;
     for (auto& p : block->parameters()) p.normal_(0, 0.05);
-    for (auto* m : {static_cast<torch::nn::Module*>(block->sa_block->attention.get()),
-                    static_cast<torch::nn::Module*>(block->ca_block->attention.get()),
-                    static_cast<torch::nn::Module*>(block->ffn->linear1.get()),
-                    static_cast<torch::nn::Module*>(block->ffn->linear2.get())})
-      for (auto& p : m->parameters()) p.set_data(p.data().to(torch::kBFloat16));
+    to_fast_layers(*block);
   }
   block->eval();
   block->to(torch::kCUDA);
@@ -125,14 +130,7 @@ lf::model::InterDenoiser small_denoiser(int64_t D, int64_t layers, torch::Device
       lf::model::DenoiserOptions().latent_dim(D).ff_size(2 * D).num_layers(layers).num_heads(4).dropout(0).text_emb_dim(32));
   torch::NoGradGuard ng;
   for (auto& p : net->parameters()) p.normal_(0, 0.05);
-  for (const auto& m : *net->blocks) {
-    auto* b = m->as<lf::model::TransformerBlockImpl>();
-    for (auto* sub : {static_cast<torch::nn::Module*>(b->sa_block->attention.get()),
-                      static_cast<torch::nn::Module*>(b->ca_block->attention.get()),
-                      static_cast<torch::nn::Module*>(b->ffn->linear1.get()),
-                      static_cast<torch::nn::Module*>(b->ffn->linear2.get())})
-      for (auto& p : sub->parameters()) p.set_data(p.data().to(torch::kBFloat16));
-  }
+  for (const auto& m : *net->blocks) to_fast_layers(*m->as<lf::model::TransformerBlockImpl>());
   net->eval();
   net->to(dev);
   return net;
