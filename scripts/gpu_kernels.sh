@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/gpu_kernels.sh — lf's CUDA kernels (inference.kernels, lf/kernels/fused_ops.h; pace.kernels,
-# lf/kernels/pace_ops.h) on one GPU in one call, within LF_KERNELS_BUDGET_S (default 570 s): the
+# lf/kernels/pace_ops.h) on one GPU in one call, within LF_KERNELS_BUDGET_S (default 480 s): the
 # build against the wheel's libtorch, the kernels' tests (the model's and the Pace edit's), the
 # sampler end to end (lf_bench, fast mode, CUDA graph) at batch 64 and 1 with every kernel on and
 # every kernel off, and at batch 1 with the Pace edit's kernel off alone; the block stack with and
@@ -10,7 +10,7 @@
 # $OUT/kernels.tar.gz (JSON lines, Markdown tables, logs, summaries).
 source "$(dirname "$0")/gpu_common.sh"
 [ -e ../shared ] || ln -s "$LF_SHARED_DIR" ../shared
-DEADLINE=$((SECONDS + ${LF_KERNELS_BUDGET_S:-570}))
+DEADLINE=$((SECONDS + ${LF_KERNELS_BUDGET_S:-480}))
 left() { echo $((DEADLINE - SECONDS)); }
 CARD="$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)"
 echo "== card: $CARD; $(nproc) cores"
@@ -26,12 +26,14 @@ else lf_gpu_build build.log lf_bench_blocks lf_model_unit_tests lf_pace_edit_tes
 "$B/tests/model/lf_model_unit_tests" --gtest_filter='FusedAdaLN*:InferenceKernels*:FastLinear*:Denoiser*:Attention*:AdaLNProducts*' > "$R/unit.log" 2>&1
 "$B/tests/guidance/lf_pace_edit_tests" >> "$R/unit.log" 2>&1
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|Expected|Which|error" "$R/unit.log" | head -40
+pack
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
 bench() {  # bench NAME FLAGS...
   echo "== $1 ($(left) s left)"; local name=$1; shift
   timeout 150 "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
     --sample-steps 50 --precision fast --attention fused --cuda-graph 1 --deviation 1 --markdown "$R/$name.md" "$@" | tee -a "$R/bench.jsonl"
   [ -f "$R/$name.md" ] && cat "$R/$name.md"
+  pack  # after each stage: a call cut off at its limit still returns what ran
 }
 # auto: lf's kernels in the denoiser (inference.kernels) and the Pace edit (pace.kernels); torch:
 # LibTorch's ops in both; pace_torch: the denoiser's kernels, the Pace edit's LibTorch ops.
