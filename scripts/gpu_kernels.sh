@@ -17,8 +17,8 @@ echo "== card: $CARD; $(nproc) cores"
 FULL="${LF_KERNELS_FULL:-auto}"  # auto: 1 where the shared folder is whole (the goldens' checkpoint there)
 [ "$FULL" = auto ] && { [ -f "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" ] && FULL=1 || FULL=0; }
 PROFILE="${LF_KERNELS_PROFILE:-0}"
-R="$OUT/kernels"; mkdir -p "$R/prof" "$R/prof1"
-pack() { cp "$OUT"/*.log "$R"/ 2>/dev/null; rm -f "$R"/prof1/*.json; tar -C "$OUT" -czf "$OUT/kernels.tar.gz" kernels; }
+R="$B/kernels"; rm -rf "$R"; mkdir -p "$R/prof" "$R/prof1"  # outside $OUT: only the archive and the logs come back
+pack() { cp "$OUT"/*.log "$R"/ 2>/dev/null; rm -f "$R"/prof1/*.json; tar -C "$B" -czf "$OUT/kernels.tar.gz" kernels; }
 trap pack EXIT
 lf_gpu_configure -DLF_BUILD_TESTS=ON || exit 1
 if [ "$FULL" = 1 ]; then lf_gpu_build build.log || exit 1
