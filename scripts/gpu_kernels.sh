@@ -38,10 +38,11 @@ bench() {  # bench NAME FLAGS...
 # auto: lf's kernels in the denoiser (inference.kernels) and the Pace edit (pace.kernels); torch:
 # LibTorch's ops in both; pace_torch: the denoiser's kernels, the Pace edit's LibTorch ops.
 TORCH=(--kernels torch --guidance pace.kernels=torch)
-bench b64_auto --batch 64 --samples 3 --iters 3 --variants unguided,both --kernels auto
-bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
+# The targets first (a call cut off at its limit keeps them), then the comparisons.
 bench b1_auto --samples 10 --iters 10 --variants unguided,pace,adapter,both --kernels auto --breakdown 1
+bench b64_auto --batch 64 --samples 3 --iters 3 --variants unguided,both --kernels auto
 bench b1_pace_torch --samples 10 --iters 10 --variants unguided,both --kernels auto --guidance pace.kernels=torch --breakdown 1
+bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
 bench b1_torch --samples 10 --iters 10 --variants unguided,both "${TORCH[@]}" --breakdown 1
 echo "== block stack, batch 64 (CFG 128), fast ($(left) s left)"
 PROF=(); [ "$PROFILE" = 1 ] && PROF=(--profile "$R/prof")
