@@ -3,7 +3,7 @@
 # lf/kernels/pace_ops.h) on one GPU in one call, within LF_KERNELS_BUDGET_S (default 480 s): the
 # build against the wheel's libtorch, the kernels' tests (the model's and the Pace edit's), the
 # sampler end to end (lf_bench, fast mode, CUDA graph) at batch 64 and 1 with every kernel on and
-# every kernel off, and at batch 1 with the Pace edit's kernel off alone; the block stack with and
+# every kernel off, and with the Pace edit's kernel on (pace.kernels: auto; off by default); the block stack with and
 # without the denoiser's kernels (lf_bench_blocks). LF_KERNELS_FULL=1 (the default where the shared
 # folder is whole) builds everything and runs the whole test suite in the time left; LF_KERNELS_PROFILE=1 adds
 # Kineto profiles of the block stack and of a batch-1 sample (scripts/trace_summary.py). Writes
@@ -35,13 +35,15 @@ bench() {  # bench NAME FLAGS...
   [ -f "$R/$name.md" ] && cat "$R/$name.md"
   pack  # after each stage: a call cut off at its limit still returns what ran
 }
-# auto: lf's kernels in the denoiser (inference.kernels) and the Pace edit (pace.kernels); torch:
-# LibTorch's ops in both; pace_torch: the denoiser's kernels, the Pace edit's LibTorch ops.
+# auto: lf's kernels in the denoiser (inference.kernels: auto, the default) with the Pace edit's
+# default (pace.kernels: torch, its graphed LibTorch ops); torch: LibTorch's ops in both;
+# pace_kernel: the denoiser's kernels and the Pace edit's kernel (pace.kernels: auto).
 TORCH=(--kernels torch --guidance pace.kernels=torch)
 # The targets first (a call cut off at its limit keeps them), then the comparisons.
 bench b1_auto --samples 10 --iters 10 --variants unguided,pace,adapter,both --kernels auto --breakdown 1
 bench b64_auto --batch 64 --samples 3 --iters 3 --variants unguided,both --kernels auto
-bench b1_pace_torch --samples 10 --iters 10 --variants unguided,both --kernels auto --guidance pace.kernels=torch --breakdown 1
+bench b1_pace_kernel --samples 10 --iters 10 --variants unguided,pace,both --kernels auto --guidance pace.kernels=auto --breakdown 1
+bench b64_pace_kernel --batch 64 --samples 3 --iters 3 --variants both --kernels auto --guidance pace.kernels=auto
 bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
 bench b1_torch --samples 10 --iters 10 --variants unguided,both "${TORCH[@]}" --breakdown 1
 echo "== block stack, batch 64 (CFG 128), fast ($(left) s left)"

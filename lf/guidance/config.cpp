@@ -125,7 +125,8 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("kernels", kernels,
           {"CUDA: auto = each step's x0 edit as lf's one CUDA kernel where the build has it and it covers the step "
            "(sgd, no turn term, floor term off at that step; the same numbers within fp32 rounding), else LibTorch's "
-           "ops; torch = LibTorch's ops only", {}, {"auto", "torch"}});
+           "ops; torch (the default: on an H200 the kernel, one thread block per sample, made a batch-1 sample "
+           "3.5 ms slower than the graphed ops) = LibTorch's ops only", {}, {"auto", "torch"}});
 }
 
 void PaceControllerConfig::validate() const {

@@ -54,7 +54,7 @@ struct PaceControllerConfig : lf::Config {
   double steer_max_step = 0.05;            ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
   std::string steer_branch = "cfg";        ///< gradient through the "cfg" combination, or the "cond" branch alone (half the work)
   bool cuda_graph = true;                  ///< CUDA: each step's x0 edit replays one captured graph (pace_edit.h)
-  std::string kernels = "auto";            ///< CUDA: "auto" = lf's one-launch x0 edit where it covers the config; "torch"
+  std::string kernels = "torch";           ///< CUDA: "auto" = lf's one-launch x0 edit where it covers the step (slower at batch 1: docs/benchmarks.md)
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };

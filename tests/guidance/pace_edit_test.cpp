@@ -236,6 +236,7 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
     };
     for (const auto& v : variants) {
       PaceControllerConfig cfg;
+      cfg.kernels = "auto";
       v.set(cfg);
       auto torch_cfg = cfg;
       torch_cfg.kernels = "torch";
@@ -255,6 +256,7 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
     }
     // What the kernel leaves to LibTorch's ops.
     PaceControllerConfig adam, turn, floor;
+    for (auto* c : {&adam, &turn, &floor}) c->kernels = "auto";
     adam.optimizer = "adam";
     turn.turn_weight = 0.5;
     EXPECT_FALSE(pace_edit_is_one_kernel(adam, {0}, no_floor, in));
@@ -266,6 +268,8 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
 TEST(PaceEdit, OffCudaTheEditIsLibTorchsOps) {
   Case k;
   PaceControllerConfig cfg;
+  EXPECT_EQ(cfg.kernels, "torch") << "the default (docs/benchmarks.md: slower at batch 1)";
+  cfg.kernels = "auto";
   EXPECT_FALSE(pace_edit_is_one_kernel(cfg, {0}, PaceEditFlags{}, k.inputs()));
   cfg.kernels = "gpu";
   EXPECT_THROW(cfg.validate(), lf::Error);
