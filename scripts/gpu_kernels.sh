@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # scripts/gpu_kernels.sh — lf's CUDA kernels (inference.kernels, lf/kernels/fused_ops.h; pace.kernels,
-# lf/kernels/pace_ops.h) on one GPU in one call, within LF_KERNELS_BUDGET_S (default 480 s): the
-# build against the wheel's libtorch, the kernels' tests (the model's and the Pace edit's), the
+# lf/kernels/pace_ops.h; adapter.kernels, lf/kernels/adapter_ops.h) on one GPU in one call, within
+# LF_KERNELS_BUDGET_S (default 480 s): the build against the wheel's libtorch, the kernels' tests
+# (the model's, the Pace edit's, the adapter's), the
 # sampler end to end (lf_bench, fast mode, CUDA graph) at batch 64 and 1 with every kernel on and
-# every kernel off, and with the Pace edit's kernel on (pace.kernels: auto; off by default); the block stack with and
+# every kernel off, and with the guidance's kernels off (pace.kernels, adapter.kernels); the block stack with and
 # without the denoiser's kernels (lf_bench_blocks). LF_KERNELS_FULL=1 (the default where the shared
 # folder is whole) builds everything and runs the whole test suite in the time left; LF_KERNELS_PROFILE=1 adds
 # Kineto profiles of the block stack and of a batch-1 sample (scripts/trace_summary.py). Writes
@@ -18,13 +19,15 @@ FULL="${LF_KERNELS_FULL:-auto}"  # auto: 1 where the shared folder is whole (the
 [ "$FULL" = auto ] && { [ -f "$LF_SHARED_DIR/golden/intergen-tiny/checkpoint.ckpt" ] && FULL=1 || FULL=0; }
 PROFILE="${LF_KERNELS_PROFILE:-0}"
 R="$B/kernels"; rm -rf "$R"; mkdir -p "$R/prof" "$R/prof1"  # outside $OUT: only the archive and the logs come back
-pack() { cp "$OUT"/*.log "$R"/ 2>/dev/null; rm -f "$R"/prof1/*.json; tar -C "$B" -czf "$OUT/kernels.tar.gz" kernels; }
+pack() { cp "$OUT"/*.log "$R"/ 2>/dev/null; tar -C "$B" --exclude='kernels/prof1/*.json' -czf "$OUT/kernels.tar.gz" kernels; }
 trap pack EXIT
 lf_gpu_configure -DLF_BUILD_TESTS=ON || exit 1
 if [ "$FULL" = 1 ]; then lf_gpu_build build.log || exit 1
-else lf_gpu_build build.log lf_bench_blocks lf_model_unit_tests lf_pace_edit_tests lf_bench || exit 1; fi
+else lf_gpu_build build.log lf_bench_blocks lf_model_unit_tests lf_pace_edit_tests lf_adapter_tests lf_bench || exit 1; fi
 "$B/tests/model/lf_model_unit_tests" --gtest_filter='FusedAdaLN*:InferenceKernels*:FastLinear*:Denoiser*:Attention*:AdaLNProducts*' > "$R/unit.log" 2>&1
 "$B/tests/guidance/lf_pace_edit_tests" >> "$R/unit.log" 2>&1
+"$B/tests/guidance/lf_adapter_tests" >> "$R/unit.log" 2>&1
+grep -E "^\[adapter kernels\]" "$R/unit.log"
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|Expected|Which|error" "$R/unit.log" | head -40
 pack
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
@@ -35,17 +38,18 @@ bench() {  # bench NAME FLAGS...
   [ -f "$R/$name.md" ] && cat "$R/$name.md"
   pack  # after each stage: a call cut off at its limit still returns what ran
 }
-# auto: lf's kernels in the denoiser (inference.kernels: auto, the default) with the Pace edit's
-# default (pace.kernels: torch, its graphed LibTorch ops); torch: LibTorch's ops in both;
-# pace_kernel: the denoiser's kernels and the Pace edit's kernel (pace.kernels: auto).
-TORCH=(--kernels torch --guidance pace.kernels=torch)
+# auto: every default, lf's kernels in the denoiser (inference.kernels), in the Pace edit
+# (pace.kernels) and in the adapter's loop (adapter.kernels); guidance_torch: the denoiser's kernels,
+# the guidance on LibTorch's (graphed) ops; torch: LibTorch's ops everywhere.
+GTORCH=(--guidance pace.kernels=torch --guidance adapter.kernels=torch)
+TORCH=(--kernels torch "${GTORCH[@]}")
 # The targets first (a call cut off at its limit keeps them), then the comparisons.
 bench b1_auto --samples 10 --iters 10 --variants unguided,pace,adapter,both --kernels auto --breakdown 1
 bench b64_auto --batch 64 --samples 3 --iters 3 --variants unguided,both --kernels auto
-bench b1_pace_kernel --samples 10 --iters 10 --variants unguided,pace,both --kernels auto --guidance pace.kernels=auto --breakdown 1
-bench b64_pace_kernel --batch 64 --samples 3 --iters 3 --variants both --kernels auto --guidance pace.kernels=auto
-bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
+bench b1_guidance_torch --samples 10 --iters 10 --variants unguided,pace,adapter,both --kernels auto "${GTORCH[@]}" --breakdown 1
+bench b64_guidance_torch --batch 64 --samples 3 --iters 3 --variants both --kernels auto "${GTORCH[@]}"
 bench b1_torch --samples 10 --iters 10 --variants unguided,both "${TORCH[@]}" --breakdown 1
+bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
 echo "== block stack, batch 64 (CFG 128), fast ($(left) s left)"
 PROF=(); [ "$PROFILE" = 1 ] && PROF=(--profile "$R/prof")
 timeout 120 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused "${PROF[@]}" | tee "$R/blocks.jsonl"

@@ -10,12 +10,14 @@
 #include "lf/core/cuda_graph.h"
 #include "lf/core/error.h"
 #include "lf/io/yaml_config.h"
+#include "lf/kernels/adapter_ops.h"
 #include "lf/motion/capsule.h"
 #include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/ksa_objective.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/motion/features.h"
 #include "lf/motion/temporal.h"
+#include "lf/motion/vec3_detail.h"
 
 namespace lf::guidance {
 namespace {
@@ -30,6 +32,28 @@ torch::Tensor adapter_loss(const AdapterConfig& cfg, const torch::Tensor& ja, co
   auto l_joint = joint_hinge_loss(ja, jb, cfg.delta, frames) + capsule_hinge_loss(ja, jb, caps, cfg.capsule_margin, frames);
   if (cfg.lambda_velocity == 0 || ja.size(-3) < 2) return l_joint;
   return l_joint + cfg.lambda_velocity * velocity_similarity_loss(ja, jb, frames, kVelocityCosEps, cfg.velocity_margin);
+}
+
+/// The optimiser loop's numbers for lf's kernels (lf/kernels/adapter_ops.h).
+lf::kernels::AdapterLoopParams loop_params(const AdapterConfig& cfg, bool smooth) {
+  lf::kernels::AdapterLoopParams p;
+  p.iters = cfg.iters;
+  p.lr = cfg.lr;
+  p.delta = cfg.delta;
+  p.capsule_margin = cfg.capsule_margin;
+  p.lambda_velocity = cfg.lambda_velocity;
+  p.velocity_margin = cfg.velocity_margin;
+  p.velocity_eps = kVelocityCosEps;
+  p.norm_eps = motion::vec3::kNormEps;
+  p.degenerate_len2 = motion::kDegenerateLen2;
+  p.parallel_rel = motion::kParallelRel;
+  if (smooth && cfg.smooth_sigma > 0) p.taps = lf::motion::gaussian_taps(cfg.smooth_sigma);
+  const auto& bones = lf::motion::bones();
+  for (size_t i = 0; i < bones.size() && i < p.parent.size(); ++i) {
+    p.parent[i] = static_cast<int>(bones[i].first);
+    p.child[i] = static_cast<int>(bones[i].second);
+  }
+  return p;
 }
 
 /// One pass's optimisation: in = {ja, jb (B, T, 22, 3) metres, colliding (B, T) bool, depth (B, T)
@@ -66,14 +90,23 @@ TensorList optimise(const AdapterConfig& cfg, const motion::CapsuleSet& caps, co
   {
     // The gradient is closed-form (RigidOffsetObjective): fed to the optimiser, no graph per iteration.
     torch::NoGradGuard no_grad;
-    RigidOffsetObjective objective(ja, jb, loss_frames, caps, {cfg.delta, cfg.capsule_margin, cfg.lambda_velocity, cfg.velocity_margin});
-    auto var = torch::zeros_like(push).requires_grad_(true);                      // (B, T, 3) metres
-    torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg.lr));
     loss_before = adapter_loss(cfg, ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
-    for (int64_t i = 0; i < cfg.iters; ++i) {
-      // d S(G(push + var·hc)) / d var = hc · G^T(∇S), G symmetric (up to the replicated edges).
-      var.mutable_grad() = G(objective.grad(G(push + var * hc))) * hc;
-      opt.step();
+    torch::Tensor var;                                                            // (B, T, 3) metres
+    auto params = loop_params(cfg, smooth);
+    if (ja.size(-3) < 2) params.taps.clear();  // gaussian_filter leaves one frame as it is
+    const std::vector<torch::Tensor> loop_in{ja, jb, loss_frames.to(ja.scalar_type()), push, hc, caps.radius_sum};
+    if (cfg.kernels == "auto" && lf::kernels::adapter_loop_applies(params, loop_in)) {
+      var = lf::kernels::adapter_loop(params, loop_in);  // lf's kernels: 2 launches per iteration
+    } else {
+      RigidOffsetObjective objective(ja, jb, loss_frames, caps,
+                                     {cfg.delta, cfg.capsule_margin, cfg.lambda_velocity, cfg.velocity_margin});
+      var = torch::zeros_like(push).requires_grad_(true);
+      torch::optim::Adam opt(std::vector<torch::Tensor>{var}, torch::optim::AdamOptions(cfg.lr));
+      for (int64_t i = 0; i < cfg.iters; ++i) {
+        // d S(G(push + var·hc)) / d var = hc · G^T(∇S), G symmetric (up to the replicated edges).
+        var.mutable_grad() = G(objective.grad(G(push + var * hc))) * hc;
+        opt.step();
+      }
     }
     off_final = G(push + var.detach() * hc);
     loss_after = adapter_loss(cfg, ja, jb + off_final.unsqueeze(-2), loss_frames, caps);

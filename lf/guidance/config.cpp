@@ -123,10 +123,9 @@ void PaceControllerConfig::visit_fields(lf::FieldVisitor& v) {
           {"CUDA: replay each step's x0 edit (offset, skeleton and floor terms, error sums) from one captured graph "
            "(same numbers, one launch instead of a few hundred)"});
   v.field("kernels", kernels,
-          {"CUDA: auto = each step's x0 edit as lf's one CUDA kernel where the build has it and it covers the step "
-           "(sgd, no turn term, floor term off at that step; the same numbers within fp32 rounding), else LibTorch's "
-           "ops; torch (the default: on an H200 the kernel, one thread block per sample, made a batch-1 sample "
-           "3.5 ms slower than the graphed ops) = LibTorch's ops only", {}, {"auto", "torch"}});
+          {"CUDA: auto (the default) = each step's x0 edit as lf's CUDA kernels where the build has them and they "
+           "cover the step (sgd, no turn term, floor term off at that step; the same numbers within fp32 rounding), "
+           "else LibTorch's ops; torch = LibTorch's ops only", {}, {"auto", "torch"}});
 }
 
 void PaceControllerConfig::validate() const {
@@ -182,6 +181,10 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
           {"read once per run whether the pair collides (on CUDA one device synchronisation) and skip the optimiser when "
            "nothing does; false: no host read inside the step loop, the optimiser runs regardless (a clear pair is left "
            "as it is, the same numbers)"});
+  v.field("kernels", kernels,
+          {"CUDA: auto (the default) = the optimiser loop as lf's CUDA kernels where the build has them (fp32; the "
+           "same numbers within fp32 rounding: 2 launches per iteration), else LibTorch's ops; torch = LibTorch's ops "
+           "only", {}, {"auto", "torch"}});
   v.field("edit", edit,
           {"edit the follower's x0 at num_steps steps of window (the paper's adapter); false: the follower is moved only "
            "by steering (steer_weight)"});
@@ -202,6 +205,7 @@ void AdapterConfig::validate() const {
   check_window("adapter", window, window_unit);
   check_choice("adapter.frames", frames, {"colliding", "all"});
   check_choice("adapter.edit_velocity", edit_velocity, {"every", "final"});
+  check_choice("adapter.kernels", kernels, {"auto", "torch"});
   LF_CHECK(num_steps >= 1 && iters >= 0 && lr >= 0 && smooth_sigma >= 0 && dilate_frames >= 0 && delta >= 0 &&
                capsule_margin >= 0 && lambda_velocity >= 0 && push_m >= 0,
            "adapter: num_steps must be >= 1 and iters, lr, smooth_sigma, dilate_frames, delta, capsule_margin, "

@@ -54,7 +54,7 @@ struct PaceControllerConfig : lf::Config {
   double steer_max_step = 0.05;            ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
   std::string steer_branch = "cfg";        ///< gradient through the "cfg" combination, or the "cond" branch alone (half the work)
   bool cuda_graph = true;                  ///< CUDA: each step's x0 edit replays one captured graph (pace_edit.h)
-  std::string kernels = "torch";           ///< CUDA: "auto" = lf's one-launch x0 edit where it covers the step (slower at batch 1: docs/benchmarks.md)
+  std::string kernels = "auto";            ///< CUDA: "auto" = lf's kernels for the x0 edit where they cover the step; "torch" = LibTorch's ops
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };
@@ -78,6 +78,7 @@ struct AdapterConfig : lf::Config {
   bool carry_edit = true;                  ///< as pace.carry_edit, for the follower's edit
   bool cuda_graph = true;                  ///< CUDA: the optimiser loop replays one captured graph
   bool skip_clear = true;                  ///< read whether anything collides (one host read per run) and skip a clear pass
+  std::string kernels = "auto";            ///< CUDA: "auto" = lf's kernels for the optimiser loop (fp32); "torch" = LibTorch's ops
   bool edit = true;                        ///< edit the follower's x0 at num_steps steps of window (false: steering only)
   double steer_weight = 0;                 ///< weight of the follower's hinges in the Pace Controller's steering loss (0 = off)
   bool text_only = false;                  ///< also run without a trajectory: the follower is the person pace.leader does not name

@@ -16,6 +16,8 @@ namespace {
 [[maybe_unused]] constexpr size_t kNumInputs = 7;  // x0, x_t, sqrt_abar, points, mask, mean, std
 [[maybe_unused]] constexpr int64_t kPair = 524, kFeat = 262, kCoords = 3, kPersons = 2;
 [[maybe_unused]] constexpr int64_t kMaxSharedBytes = 48 * 1024;  // a block's shared memory without the opt-in
+[[maybe_unused]] constexpr int64_t kMaxGridY = 65535;             // the per-frame kernels' grid: (T, B)
+[[maybe_unused]] constexpr int64_t kBones = 21;
 std::atomic<int64_t> launches{0};
 }  // namespace
 
@@ -31,6 +33,7 @@ bool fused_pace_edit_applies(const PaceEditParams& p, const std::vector<torch::T
   const auto& x0 = in[0];
   if (x0.dim() != 3 || x0.size(2) != kPair || x0.scalar_type() != f32) return false;
   const int64_t B = x0.size(0), T = x0.size(1);
+  if (B > kMaxGridY) return false;
   if (in[1].sizes() != x0.sizes() || in[1].scalar_type() != f32) return false;
   if (in[2].numel() != 1 || in[2].scalar_type() != f32) return false;
   const std::vector<int64_t> pts{B, kPersons, T, kCoords};
@@ -54,6 +57,11 @@ std::vector<torch::Tensor> fused_pace_edit(const PaceEditParams& p, const std::v
   auto x0_out = torch::empty_like(x0);                                   // (B, T, 524)
   auto x_t_out = p.carry_edit ? torch::empty_like(in[1]) : in[1];        // (B, T, 524)
   auto partial = torch::empty({B, 2, 4}, x0.options());                  // per sample: before, after
+  const auto L = static_cast<int64_t>(p.leaders.size());
+  const bool skeleton = p.bone_weight > 0;
+  auto off = torch::empty({B, L, T, kCoords}, x0.options());             // scratch: the smoothed offsets
+  auto lens = skeleton ? torch::empty({B, L, kBones, T}, x0.options()) : torch::Tensor();  // bone lengths
+  auto ref = skeleton ? torch::empty({B, L, kBones}, x0.options()) : torch::Tensor();      // their medians
   cuda::PaceEditArgs a;
   a.x0 = x0.data_ptr<float>();
   a.x_t = in[1].data_ptr<float>();
@@ -65,6 +73,9 @@ std::vector<torch::Tensor> fused_pace_edit(const PaceEditParams& p, const std::v
   a.x0_out = x0_out.data_ptr<float>();
   a.x_t_out = p.carry_edit ? x_t_out.data_ptr<float>() : nullptr;
   a.sums = partial.data_ptr<float>();
+  a.off = off.data_ptr<float>();
+  a.lens = skeleton ? lens.data_ptr<float>() : nullptr;
+  a.ref = skeleton ? ref.data_ptr<float>() : nullptr;
   a.batch = static_cast<int>(B);
   a.frames = static_cast<int>(T);
   a.num_leaders = static_cast<int>(p.leaders.size());
@@ -73,7 +84,7 @@ std::vector<torch::Tensor> fused_pace_edit(const PaceEditParams& p, const std::v
   a.rigid = p.rigid;
   a.edit_velocity = p.edit_velocity;
   a.late = p.late;
-  a.skeleton = p.bone_weight > 0;
+  a.skeleton = skeleton;
   a.keep_complement = static_cast<float>(p.keep_complement);
   a.late_scale = static_cast<float>(p.late_scale);
   a.bone_weight = static_cast<float>(p.bone_weight);

@@ -2,8 +2,9 @@
 // (lf/kernels/cuda/pace.h) on tensors, and where it applies. lf::guidance fills the parameters from
 // its config (lf/guidance/pace_edit.cpp) and keeps LibTorch's ops for everything the kernel does
 // not cover: the Adam optimiser, the turn and floor terms, sigma 0, one frame, other dtypes.
-// Opt-in (pace.kernels: auto): on an H200 its one block per sample made a batch-1 sample 3.5 ms
-// slower than the graphed LibTorch ops (docs/benchmarks.md, 2026-12-24, night).
+// The first version (one block per sample) made a batch-1 sample 3.5 ms slower than the graphed
+// LibTorch ops on an H200 (docs/benchmarks.md, 2026-12-24, night); this one spreads each step over
+// frames and bones in up to four launches.
 #pragma once
 
 #include <torch/torch.h>
@@ -34,11 +35,11 @@ struct PaceEditParams {
 /// most the kernel's taps.
 bool fused_pace_edit_applies(const PaceEditParams& p, const std::vector<torch::Tensor>& in);
 
-/// pace_edit's outputs {x0 edited (B, T, 524), x_t (B, T, 524), sums (2, 4)} in one kernel launch
-/// (and one sum over the batch). Throws lf::Error where it does not apply.
+/// pace_edit's outputs {x0 edited (B, T, 524), x_t (B, T, 524), sums (2, 4)} in four kernel launches
+/// (two without the skeleton term) and one sum over the batch. Throws lf::Error where it does not apply.
 std::vector<torch::Tensor> fused_pace_edit(const PaceEditParams& p, const std::vector<torch::Tensor>& in);
 
-/// How many times the kernel was launched in this process (tests: that the path ran).
+/// How many edits lf's kernels ran in this process (tests: that the path ran).
 int64_t fused_pace_edit_launches();
 
 }  // namespace lf::kernels

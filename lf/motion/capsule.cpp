@@ -11,10 +11,6 @@
 namespace lf::motion {
 namespace {
 
-/// Squared-length threshold (m²) below which a segment is treated as a point.
-constexpr double kDegenerateLen2 = 1e-12;
-/// |d1×d2|² <= kParallelRel · |d1|²|d2|² counts as parallel (then s = 0, Ericson's choice).
-constexpr double kParallelRel = 1e-10;
 constexpr double kMaxRadius = 1.0;
 using vec3::dot3;
 

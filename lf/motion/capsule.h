@@ -17,6 +17,11 @@
 
 namespace lf::motion {
 
+/// Squared-length threshold (m²) below which a segment is treated as a point.
+constexpr double kDegenerateLen2 = 1e-12;
+/// |d1×d2|² <= kParallelRel · |d1|²|d2|² counts as parallel (then s = 0, Ericson's choice).
+constexpr double kParallelRel = 1e-10;
+
 /// Index in bones() of the Neck(12)→Head(15) bone, whose radius is head_radius.
 constexpr int64_t kHeadBone = 12;
 

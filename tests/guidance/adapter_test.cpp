@@ -2,22 +2,26 @@
 // real-mocap pair: the separation, the leader left bit for bit, the hook's active steps and carried
 // edit, a batch optimised at once, do no harm; the steering loss (its value and gradient); the step
 // loop with and without its skip of a clear pass (skip_clear) giving adapt()'s numbers; the CUDA
-// graph against eager.
+// graph against eager; lf's CUDA kernels for the optimiser loop against LibTorch's ops.
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <utility>
 #include <vector>
 
 #include "lf/core/cuda_graph.h"
+#include "lf/core/error.h"
 #include "lf/diffusion/config.h"
 #include "lf/diffusion/sampler.h"
 #include "lf/guidance/adapter.h"
 #include "lf/guidance/ksa_losses.h"
 #include "lf/guidance/pace_controller.h"
 #include "lf/io/npy.h"
+#include "lf/kernels/adapter_ops.h"
+#include "lf/kernels/fused_ops.h"
 #include "lf/motion/capsule.h"
 #include "lf/motion/features.h"
 #include "tests/guidance/golden_sampling.h"
@@ -243,6 +247,90 @@ TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
   // CUDA = CPU up to float32 summation order.
   EXPECT_LT((eager - cpu).abs().max().item<double>(), 1e-3);
   EXPECT_EQ(re.collision_frames_after, rc.collision_frames_after);
+}
+
+// lf's kernels for the optimiser loop (adapter.kernels: auto, lf/kernels/adapter_ops.h) against
+// LibTorch's ops on the same device: a batch of three pairs (the follower 0.1 m and 0.25 m beside
+// the leader in every frame, and one walking through it, colliding in the middle frames only), the
+// smoothed offsets of every frame and the colliding frames' own, with and without the velocity term.
+TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
+  if (!torch::cuda::is_available() || !lf::kernels::lf_kernels_built()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels";
+  const torch::Device cuda(torch::kCUDA, 0);
+  // LibTorch's Gaussian filter is a cuDNN convolution, TF32 by default on Ampere and later: fp32 here.
+  struct NoTf32 {
+    bool was = at::globalContext().allowTF32CuDNN();
+    NoTf32() { at::globalContext().setAllowTF32CuDNN(false); }
+    ~NoTf32() { at::globalContext().setAllowTF32CuDNN(was); }
+  } no_tf32;
+  auto norm = golden_normalizer();
+  auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
+  auto pair_with = [&](const torch::Tensor& off) {  // off (T, 3): the follower's offset from the leader
+    return norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true)));  // (T, 524)
+  };
+  auto beside = [&](double dx) {
+    auto off = torch::zeros({kFrames, 3});
+    off.select(-1, 0).fill_(dx);
+    return pair_with(off);
+  };
+  auto through = torch::zeros({kFrames, 3});
+  through.select(-1, 0).copy_(torch::linspace(-1.5, 1.5, kFrames));
+  through.select(-1, 2).fill_(0.05);
+  const auto x0 = torch::stack({beside(0.1), beside(0.25), pair_with(through)}).to(cuda);  // (3, T, 524)
+  diffusion::DiffusionConfig dc;
+  auto sched = diffusion::sampling_schedule(dc);
+  struct Variant { const char* what; std::function<void(AdapterConfig&)> set; };
+  const std::vector<Variant> variants{
+      {"defaults", [](AdapterConfig&) {}},
+      {"colliding frames only", [](AdapterConfig& c) { c.frames = "colliding"; }},
+      {"no velocity term, sigma 2", [](AdapterConfig& c) { c.lambda_velocity = 0; c.smooth_sigma = 2; }},
+      {"plain cosines, 25 iterations", [](AdapterConfig& c) { c.velocity_margin = -1; c.iters = 25; c.lr = 0.02; }},
+  };
+  for (const auto& v : variants) {
+    AdapterConfig cfg;
+    cfg.cuda_graph = false;
+    v.set(cfg);
+    auto torch_cfg = cfg;
+    torch_cfg.kernels = "torch";
+    AdapterResult rk, rt;
+    const int64_t before = lf::kernels::adapter_loop_runs();
+    auto got = Adapter(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rk);
+    EXPECT_EQ(lf::kernels::adapter_loop_runs() - before, 1) << v.what;
+    auto want = Adapter(torch_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rt);
+    EXPECT_EQ(lf::kernels::adapter_loop_runs() - before, 1) << v.what << ": torch ran lf's kernels";
+    // The follower's displacement in metres, per sample (the leader is left as it is by both).
+    auto moved = [&](const torch::Tensor& x) {
+      return lf::motion::positions(norm.to(cuda).denormalize(x.narrow(-1, kFeatDim, kFeatDim))) -
+             lf::motion::positions(norm.to(cuda).denormalize(x0.narrow(-1, kFeatDim, kFeatDim)));  // (3, T, 22, 3)
+    };
+    const auto dk = moved(got), dt = moved(want);
+    const double edit = dt.abs().max().item<double>(), max_diff = (dk - dt).abs().max().item<double>();
+    const double mean_diff = (dk - dt).abs().mean().item<double>();
+    std::printf("[adapter kernels] %s: edit %.4f m, kernel - LibTorch max %.3g m, mean %.3g m; S after %.6g / %.6g\n",
+                v.what, edit, max_diff, mean_diff, rk.loss_after, rt.loss_after);
+    EXPECT_GT(edit, 0.05) << v.what << ": the adapter moved the follower";
+    EXPECT_LT(max_diff, 5e-4) << v.what;
+    EXPECT_LT(mean_diff, 1e-5) << v.what;
+    EXPECT_TRUE(torch::equal(got.narrow(-1, 0, kFeatDim), x0.narrow(-1, 0, kFeatDim))) << v.what;
+    EXPECT_EQ(rk.collision_frames_before, rt.collision_frames_before) << v.what;
+    EXPECT_NEAR(rk.collision_frames_after, rt.collision_frames_after, 1) << v.what;
+    EXPECT_NEAR(rk.loss_after, rt.loss_after, 1e-3 * std::max(1.0, rt.loss_after)) << v.what;
+  }
+  // On the CPU the loop is LibTorch's ops whatever the setting.
+  const int64_t before = lf::kernels::adapter_loop_runs();
+  Adapter(AdapterConfig{}, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0.cpu());
+  EXPECT_EQ(lf::kernels::adapter_loop_runs(), before);
+}
+
+TEST(AdapterTest, OffCudaTheLoopIsLibTorchsOps) {
+  AdapterConfig cfg;
+  EXPECT_EQ(cfg.kernels, "auto") << "the default: lf's kernels where they apply";
+  const auto ja = torch::randn({1, 4, 22, 3});
+  const std::vector<torch::Tensor> in{ja, ja + 0.1, torch::ones({1, 4}), torch::zeros({1, 4, 3}), torch::ones({1, 4, 3}),
+                                      torch::ones({21, 21})};
+  EXPECT_FALSE(lf::kernels::adapter_loop_applies(lf::kernels::AdapterLoopParams{}, in));
+  EXPECT_THROW(lf::kernels::adapter_loop(lf::kernels::AdapterLoopParams{}, in), lf::Error);
+  cfg.kernels = "gpu";
+  EXPECT_THROW(cfg.validate(), lf::Error);
 }
 
 }  // namespace

@@ -268,8 +268,7 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
 TEST(PaceEdit, OffCudaTheEditIsLibTorchsOps) {
   Case k;
   PaceControllerConfig cfg;
-  EXPECT_EQ(cfg.kernels, "torch") << "the default (docs/benchmarks.md: slower at batch 1)";
-  cfg.kernels = "auto";
+  EXPECT_EQ(cfg.kernels, "auto") << "the default: lf's kernels where they apply";
   EXPECT_FALSE(pace_edit_is_one_kernel(cfg, {0}, PaceEditFlags{}, k.inputs()));
   cfg.kernels = "gpu";
   EXPECT_THROW(cfg.validate(), lf::Error);

@@ -2,8 +2,9 @@
 // (lf/guidance/pace_edit.h) in its common configuration: the closed-form SGD root offset, smoothed
 // over frames by the masked Gaussian filter, applied rigidly (every joint, the velocities following)
 // or to the root alone, then the skeleton term toward each sample's median bone lengths, the edit
-// carried into x_t, and the error sums before and after. One thread block per sample, one launch
-// per step where LibTorch's ops take ~200 small kernels. A plain C++ interface (no LibTorch types);
+// carried into x_t, and the error sums before and after. Four launches per step (two without the
+// skeleton term), each spread over frames or bones, where LibTorch's ops take ~200 small kernels.
+// A plain C++ interface (no LibTorch types);
 // lf/kernels/pace_ops.h wraps it for tensors and decides where it applies.
 #pragma once
 
@@ -34,6 +35,11 @@ struct PaceEditArgs {
   float* x0_out = nullptr;
   float* x_t_out = nullptr;
   float* sums = nullptr;
+  // Scratch (the caller's, uninitialised): off (B, L, T, 3) the smoothed offsets; lens (B, L, 21, T)
+  // and ref (B, L, 21) the bone lengths and their medians (skeleton term only; else may be null).
+  float* off = nullptr;
+  float* lens = nullptr;
+  float* ref = nullptr;
   int batch = 0, frames = 0;
   int leaders[kPaceMaxLeaders] = {0, 0};
   int num_leaders = 0;
@@ -50,8 +56,11 @@ struct PaceEditArgs {
   float taps[kPaceMaxTaps] = {};
 };
 
-/// The dynamic shared memory one block needs for `frames` frames, in bytes.
+/// The most dynamic shared memory one of the edit's blocks needs for `frames` frames, in bytes.
 int64_t pace_edit_shared_bytes(int frames);
+
+/// How many kernels launch_pace_edit launches for these arguments.
+int pace_edit_launches(const PaceEditArgs& args);
 
 /// Launches on `stream` (capturable in a CUDA graph); returns the launch's error code.
 cudaError_t launch_pace_edit(const PaceEditArgs& args, cudaStream_t stream);
