@@ -7,7 +7,8 @@
 # every kernel off, and with the guidance's kernels off (pace.kernels, adapter.kernels); the block stack with and
 # without the denoiser's kernels (lf_bench_blocks). LF_KERNELS_FULL=1 (the default where the shared
 # folder is whole) builds everything and runs the whole test suite in the time left; LF_KERNELS_PROFILE=1 adds
-# Kineto profiles of the block stack and of a batch-1 sample (scripts/trace_summary.py). Writes
+# Kineto profiles of the block stack and of a batch-1 sample (scripts/trace_summary.py);
+# LF_KERNELS_STAGES="b1_auto b64_auto" runs only the benches named (and "blocks", the block stack). Writes
 # $OUT/kernels.tar.gz (JSON lines, Markdown tables, logs, summaries).
 source "$(dirname "$0")/gpu_common.sh"
 [ -e ../shared ] || ln -s "$LF_SHARED_DIR" ../shared
@@ -31,7 +32,10 @@ grep -E "^\[adapter kernels\]" "$R/unit.log"
 grep -E "^\[  (PASSED|FAILED|SKIPPED) |Failure|Expected|Which|error" "$R/unit.log" | head -40
 pack
 STATS="$LF_SHARED_DIR/data/stats/interhuman_262"
+STAGES=" ${LF_KERNELS_STAGES:-all} "  # e.g. "b1_auto b64_auto": only these benches (and "blocks"); all: every one
+want() { [ "$STAGES" = " all " ] || [[ "$STAGES" == *" $1 "* ]]; }
 bench() {  # bench NAME FLAGS...
+  want "$1" || return 0
   echo "== $1 ($(left) s left)"; local name=$1; shift
   timeout 150 "$B/apps/bench/lf_bench" --device cuda --label "$CARD" --mean "$STATS/global_mean.npy" --std "$STATS/global_std.npy" \
     --sample-steps 50 --precision fast --attention fused --cuda-graph 1 --deviation 1 --markdown "$R/$name.md" "$@" | tee -a "$R/bench.jsonl"
@@ -50,9 +54,11 @@ bench b1_guidance_torch --samples 10 --iters 10 --variants unguided,pace,adapter
 bench b64_guidance_torch --batch 64 --samples 3 --iters 3 --variants both --kernels auto "${GTORCH[@]}"
 bench b1_torch --samples 10 --iters 10 --variants unguided,both "${TORCH[@]}" --breakdown 1
 bench b64_torch --batch 64 --samples 3 --iters 3 --variants unguided,both "${TORCH[@]}"
-echo "== block stack, batch 64 (CFG 128), fast ($(left) s left)"
 PROF=(); [ "$PROFILE" = 1 ] && PROF=(--profile "$R/prof")
-timeout 120 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused "${PROF[@]}" | tee "$R/blocks.jsonl"
+if want blocks; then
+  echo "== block stack, batch 64 (CFG 128), fast ($(left) s left)"
+  timeout 120 "$B/apps/bench/lf_bench_blocks" --batch 64 --iters 10 --precision fast --attention fused "${PROF[@]}" | tee "$R/blocks.jsonl"
+fi
 if [ "$PROFILE" = 1 ]; then
   "$PY" scripts/trace_summary.py "$R"/prof/trace_pair_auto.json "$R"/prof/trace_pair_torch.json --top 22 | tee "$R/trace_summary.txt"
   bench b1_profile --samples 2 --iters 3 --variants unguided,both --profile "$R/prof1" > /dev/null

@@ -94,7 +94,9 @@ TensorList optimise(const AdapterConfig& cfg, const motion::CapsuleSet& caps, co
     torch::Tensor var;                                                            // (B, T, 3) metres
     auto params = loop_params(cfg, smooth);
     if (ja.size(-3) < 2) params.taps.clear();  // gaussian_filter leaves one frame as it is
-    const std::vector<torch::Tensor> loop_in{ja, jb, loss_frames.to(ja.scalar_type()), push, hc, caps.radius_sum};
+    // The joints are views of x0's channels (positions()): the kernels read them contiguous.
+    const std::vector<torch::Tensor> loop_in{ja.contiguous(), jb.contiguous(), loss_frames.to(ja.scalar_type()), push,
+                                             hc, caps.radius_sum};
     if (cfg.kernels == "auto" && lf::kernels::adapter_loop_applies(params, loop_in)) {
       var = lf::kernels::adapter_loop(params, loop_in);  // lf's kernels: 2 launches per iteration
     } else {

@@ -41,7 +41,7 @@ bool adapter_loop_applies(const AdapterLoopParams& p, const std::vector<torch::T
 }
 
 torch::Tensor adapter_loop(const AdapterLoopParams& p, const std::vector<torch::Tensor>& in) {
-  LF_INTERNAL_ASSERT(adapter_loop_applies(p, in), "adapter_loop: does not apply to these inputs");
+  LF_CHECK(adapter_loop_applies(p, in), "adapter_loop: does not apply to these inputs (adapter_loop_applies)");
   const auto& ja = in[0];
   const int64_t B = ja.size(0), T = ja.size(1);
   auto state = torch::zeros({3, B, T, kLoopCoords}, ja.options());  // var, Adam's exp_avg, exp_avg_sq
