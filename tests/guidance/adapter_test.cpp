@@ -253,6 +253,12 @@ TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
 // LibTorch's ops on the same device: a batch of three pairs (the follower 0.1 m and 0.25 m beside
 // the leader in every frame, and one walking through it, colliding in the middle frames only), the
 // smoothed offsets of every frame and the colliding frames' own, with and without the velocity term.
+// The bound is the problem's own conditioning: the velocity hinge (cos > velocity_margin) switches
+// its gradient on and off, so LibTorch's result itself moves when its input moves by float
+// rounding (1e-7 relative: on the CPU, 0.3 mm at most with the defaults, 5.6 cm on a few frames of
+// the colliding-frames-only variant, whose frames are optimised each on its own; 3e-7 m without
+// the hinge). The kernels must stay within twice that, plus a floor, where a wrong term moves the
+// follower by decimetres.
 TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
   if (!torch::cuda::is_available() || !lf::kernels::lf_kernels_built()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels";
   const torch::Device cuda(torch::kCUDA, 0);
@@ -263,6 +269,7 @@ TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
     ~NoTf32() { at::globalContext().setAllowTF32CuDNN(was); }
   } no_tf32;
   auto norm = golden_normalizer();
+  const auto norm_d = norm.to(cuda);
   auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);
   auto pair_with = [&](const torch::Tensor& off) {  // off (T, 3): the follower's offset from the leader
     return norm.normalize(lf::motion::join_pair(lead, lead + offset_delta(off, true)));  // (T, 524)
@@ -278,6 +285,11 @@ TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
   const auto x0 = torch::stack({beside(0.1), beside(0.25), pair_with(through)}).to(cuda);  // (3, T, 524)
   diffusion::DiffusionConfig dc;
   auto sched = diffusion::sampling_schedule(dc);
+  // The follower's displacement in metres (3, T, 22, 3) from x to its edit.
+  auto moved = [&](const torch::Tensor& edited, const torch::Tensor& x) {
+    return lf::motion::positions(norm_d.denormalize(edited.narrow(-1, kFeatDim, kFeatDim))) -
+           lf::motion::positions(norm_d.denormalize(x.narrow(-1, kFeatDim, kFeatDim)));
+  };
   struct Variant { const char* what; std::function<void(AdapterConfig&)> set; };
   const std::vector<Variant> variants{
       {"defaults", [](AdapterConfig&) {}},
@@ -285,35 +297,42 @@ TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
       {"no velocity term, sigma 2", [](AdapterConfig& c) { c.lambda_velocity = 0; c.smooth_sigma = 2; }},
       {"plain cosines, 25 iterations", [](AdapterConfig& c) { c.velocity_margin = -1; c.iters = 25; c.lr = 0.02; }},
   };
+  torch::manual_seed(11);
   for (const auto& v : variants) {
     AdapterConfig cfg;
     cfg.cuda_graph = false;
     v.set(cfg);
     auto torch_cfg = cfg;
     torch_cfg.kernels = "torch";
-    AdapterResult rk, rt;
+    AdapterResult rk, rt, rn;
     const int64_t before = lf::kernels::adapter_loop_runs();
     auto got = Adapter(cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rk);
     EXPECT_EQ(lf::kernels::adapter_loop_runs() - before, 1) << v.what;
     auto want = Adapter(torch_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(x0, &rt);
     EXPECT_EQ(lf::kernels::adapter_loop_runs() - before, 1) << v.what << ": torch ran lf's kernels";
-    // The follower's displacement in metres, per sample (the leader is left as it is by both).
-    auto moved = [&](const torch::Tensor& x) {
-      return lf::motion::positions(norm.to(cuda).denormalize(x.narrow(-1, kFeatDim, kFeatDim))) -
-             lf::motion::positions(norm.to(cuda).denormalize(x0.narrow(-1, kFeatDim, kFeatDim)));  // (3, T, 22, 3)
-    };
-    const auto dk = moved(got), dt = moved(want);
+    const auto dk = moved(got, x0), dt = moved(want, x0);
+    // LibTorch against itself with its input moved by float rounding (two draws, the larger).
+    double sens_max = 0, sens_mean = 0, sens_loss = 0;
+    for (int draw = 0; draw < 2; ++draw) {
+      const auto xn = x0 * (1 + 1e-7 * torch::randn_like(x0));
+      const auto dn = moved(Adapter(torch_cfg, 0, norm, sched.timestep_map, dc.diffusion_steps).adapt(xn, &rn), xn);
+      sens_max = std::max(sens_max, (dn - dt).abs().max().item<double>());
+      sens_mean = std::max(sens_mean, (dn - dt).abs().mean().item<double>());
+      sens_loss = std::max(sens_loss, std::abs(rn.loss_after - rt.loss_after));
+    }
     const double edit = dt.abs().max().item<double>(), max_diff = (dk - dt).abs().max().item<double>();
     const double mean_diff = (dk - dt).abs().mean().item<double>();
-    std::printf("[adapter kernels] %s: edit %.4f m, kernel - LibTorch max %.3g m, mean %.3g m; S after %.6g / %.6g\n",
-                v.what, edit, max_diff, mean_diff, rk.loss_after, rt.loss_after);
+    std::printf("[adapter kernels] %s: edit %.4f m; kernel - LibTorch max %.3g m, mean %.3g m (LibTorch at 1e-7 input "
+                "noise: %.3g, %.3g); S after %.6g / %.6g (noise: %.3g)\n",
+                v.what, edit, max_diff, mean_diff, sens_max, sens_mean, rk.loss_after, rt.loss_after, sens_loss);
     EXPECT_GT(edit, 0.05) << v.what << ": the adapter moved the follower";
-    EXPECT_LT(max_diff, 5e-4) << v.what;
-    EXPECT_LT(mean_diff, 1e-5) << v.what;
+    EXPECT_LT(max_diff, 2 * sens_max + 5e-5) << v.what;
+    EXPECT_LT(mean_diff, 2 * sens_mean + 2e-6) << v.what;
     EXPECT_TRUE(torch::equal(got.narrow(-1, 0, kFeatDim), x0.narrow(-1, 0, kFeatDim))) << v.what;
     EXPECT_EQ(rk.collision_frames_before, rt.collision_frames_before) << v.what;
     EXPECT_NEAR(rk.collision_frames_after, rt.collision_frames_after, 1) << v.what;
-    EXPECT_NEAR(rk.loss_after, rt.loss_after, 1e-3 * std::max(1.0, rt.loss_after)) << v.what;
+    EXPECT_LE(std::abs(rk.loss_after - rt.loss_after), 2 * sens_loss + 1e-4 * std::max(1.0, std::abs(rt.loss_after)))
+        << v.what;
   }
   // On the CPU the loop is LibTorch's ops whatever the setting.
   const int64_t before = lf::kernels::adapter_loop_runs();
