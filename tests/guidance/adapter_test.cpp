@@ -262,12 +262,7 @@ TEST(AdapterTest, OnCudaTheGraphedOptimiserGivesTheEagerNumbers) {
 TEST(AdapterTest, OnCudaLfsKernelsForTheLoopGiveLibTorchsNumbers) {
   if (!torch::cuda::is_available() || !lf::kernels::lf_kernels_built()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels";
   const torch::Device cuda(torch::kCUDA, 0);
-  // LibTorch's Gaussian filter is a cuDNN convolution, TF32 by default on Ampere and later: fp32 here.
-  struct NoTf32 {
-    bool was = at::globalContext().allowTF32CuDNN();
-    NoTf32() { at::globalContext().setAllowTF32CuDNN(false); }
-    ~NoTf32() { at::globalContext().setAllowTF32CuDNN(was); }
-  } no_tf32;
+  const lf::test::NoTf32CuDnn no_tf32;  // LibTorch's Gaussian filter in fp32, as lf's kernels
   auto norm = golden_normalizer();
   const auto norm_d = norm.to(cuda);
   auto lead = lf::io::read_npy(lf::test::shared_path("golden/intergen-tiny/proc_out_p1.npy")).narrow(0, 0, kFrames);

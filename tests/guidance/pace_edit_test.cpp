@@ -202,12 +202,7 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
   const torch::Device cuda(torch::kCUDA, 0);
   Case k;
   torch::NoGradGuard ng;
-  // LibTorch's Gaussian filter is a cuDNN convolution, TF32 by default on Ampere and later: fp32 here.
-  struct NoTf32 {
-    bool was = at::globalContext().allowTF32CuDNN();
-    NoTf32() { at::globalContext().setAllowTF32CuDNN(false); }
-    ~NoTf32() { at::globalContext().setAllowTF32CuDNN(was); }
-  } no_tf32;
+  const lf::test::NoTf32CuDnn no_tf32;  // LibTorch's Gaussian filter in fp32, as lf's kernels
   for (int64_t T : {kFrames, int64_t{27}}) {
     constexpr int64_t kB = 3;
     auto x0 = k.x0.narrow(1, 0, T).repeat({kB, 1, 1}) + 0.05 * torch::randn({kB, T, 2 * kFeatDim});  // (B, T, 524)

@@ -1,6 +1,7 @@
 // tests/support/testing.h — shared test helpers: the seeding fixture, paths into ../shared
 // (with a clear failure naming the missing file), tensor comparison with max abs / rel error,
-// temporary directories, and a central finite-difference gradient check.
+// temporary directories, a central finite-difference gradient check, and cuDNN's TF32 switched off
+// for a scope.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -10,6 +11,16 @@
 #include <string>
 
 namespace lf::test {
+
+/// LibTorch's cuDNN convolutions (lf::motion's Gaussian filters) run in TF32 by default on Ampere
+/// and later; a test comparing lf's fp32 kernels with them switches it off for its scope.
+struct NoTf32CuDnn {
+  bool was = at::globalContext().allowTF32CuDNN();
+  NoTf32CuDnn() { at::globalContext().setAllowTF32CuDNN(false); }
+  ~NoTf32CuDnn() { at::globalContext().setAllowTF32CuDNN(was); }
+  NoTf32CuDnn(const NoTf32CuDnn&) = delete;
+  NoTf32CuDnn& operator=(const NoTf32CuDnn&) = delete;
+};
 
 /// Deterministic global RNG for every test that derives from it.
 struct SeedingFixture : public ::testing::Test {
