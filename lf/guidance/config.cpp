@@ -182,9 +182,10 @@ void AdapterConfig::visit_fields(lf::FieldVisitor& v) {
            "nothing does; false: no host read inside the step loop, the optimiser runs regardless (a clear pair is left "
            "as it is, the same numbers)"});
   v.field("kernels", kernels,
-          {"CUDA: auto (the default) = the optimiser loop as lf's CUDA kernels where the build has them (fp32; the "
-           "same numbers within fp32 rounding: 2 launches per iteration), else LibTorch's ops; torch = LibTorch's ops "
-           "only", {}, {"auto", "torch"}});
+          {"CUDA: auto (the default) = the optimiser loop as lf's CUDA kernels where the build has them (fp32, 2 "
+           "launches per iteration; LibTorch's numbers within its own float-rounding sensitivity: the velocity hinge "
+           "switches on and off, docs/benchmarks.md), else LibTorch's ops; torch = LibTorch's ops only",
+           {}, {"auto", "torch"}});
   v.field("edit", edit,
           {"edit the follower's x0 at num_steps steps of window (the paper's adapter); false: the follower is moved only "
            "by steering (steer_weight)"});
