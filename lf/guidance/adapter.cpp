@@ -92,14 +92,16 @@ TensorList optimise(const AdapterConfig& cfg, const motion::CapsuleSet& caps, co
     torch::NoGradGuard no_grad;
     loss_before = adapter_loss(cfg, ja, jb + G(push).unsqueeze(-2), loss_frames, caps);
     torch::Tensor var;                                                            // (B, T, 3) metres
-    auto params = loop_params(cfg, smooth);
-    if (ja.size(-3) < 2) params.taps.clear();  // gaussian_filter leaves one frame as it is
-    // The joints are views of x0's channels (positions()): the kernels read them contiguous.
-    const std::vector<torch::Tensor> loop_in{ja.contiguous(), jb.contiguous(), loss_frames.to(ja.scalar_type()), push,
-                                             hc, caps.radius_sum};
-    if (cfg.kernels == "auto" && lf::kernels::adapter_loop_applies(params, loop_in)) {
-      var = lf::kernels::adapter_loop(params, loop_in);  // lf's kernels: 2 launches per iteration
-    } else {
+    if (cfg.kernels == "auto" && ja.is_cuda()) {
+      auto params = loop_params(cfg, smooth);
+      if (ja.size(-3) < 2) params.taps.clear();  // gaussian_filter leaves one frame as it is
+      // The joints are views of x0's channels (positions()): the kernels read them contiguous.
+      const std::vector<torch::Tensor> loop_in{ja.contiguous(), jb.contiguous(), loss_frames.to(ja.scalar_type()),
+                                               push, hc, caps.radius_sum};
+      if (lf::kernels::adapter_loop_applies(params, loop_in))
+        var = lf::kernels::adapter_loop(params, loop_in);  // lf's kernels: 2 launches per iteration
+    }
+    if (!var.defined()) {
       RigidOffsetObjective objective(ja, jb, loss_frames, caps,
                                      {cfg.delta, cfg.capsule_margin, cfg.lambda_velocity, cfg.velocity_margin});
       var = torch::zeros_like(push).requires_grad_(true);

@@ -1,6 +1,7 @@
 #include "lf/guidance/pace_controller.h"
 
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include "lf/core/error.h"
@@ -218,7 +219,11 @@ void PaceController::after_model(lf::diffusion::StepState& s) {
   auto sqrt_abar = torch::full({1}, std::sqrt(s.alpha_bar), torch::TensorOptions().dtype(torch::kFloat32).device(dev));
   const TensorList in{s.x0, s.x_t, sqrt_abar, points_d_, mask_d_, norm_d_->mean(), norm_d_->std()};
   TensorList out;
-  if (cfg_.cuda_graph && dev.is_cuda() && !pace_edit_is_one_kernel(cfg_, leaders_, flags, in)) {
+  std::optional<TensorList> fused;  // on CUDA, lf's kernels where they cover the step (no graph needed)
+  if (cfg_.cuda_graph && dev.is_cuda()) fused = pace_edit_on_lf_kernels(cfg_, leaders_, flags, in);
+  if (fused) {
+    out = std::move(*fused);
+  } else if (cfg_.cuda_graph && dev.is_cuda()) {
     // Looked up once per flag combination (the process-wide key is the config's YAML form).
     const int bits = (flags.late ? 1 : 0) | (flags.edit_velocity ? 2 : 0) | (flags.body ? 4 : 0) | (flags.floor ? 8 : 0);
     auto it = graphed_edits_.find(bits);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "lf/core/error.h"
 #include "lf/guidance/pace_controller.h"
@@ -136,7 +137,7 @@ namespace {
 std::optional<lf::kernels::PaceEditParams> pace_kernel_params(const PaceControllerConfig& cfg,
                                                               const std::vector<int64_t>& leaders,
                                                               const PaceEditFlags& flags) {
-  // What lf's kernel covers: the closed-form SGD offset smoothed over frames, rigid or root, the
+  // What lf's kernels cover: the closed-form SGD offset smoothed over frames, rigid or root, the
   // skeleton term; the turn term, the floor term and Adam run LibTorch's ops.
   const bool floor_runs = flags.body && cfg.floor_weight > 0 && flags.floor;
   if (cfg.kernels != "auto" || !lf::kernels::lf_kernels_built() || cfg.optimizer != "sgd" || cfg.turn_weight > 0 ||
@@ -157,17 +158,18 @@ std::optional<lf::kernels::PaceEditParams> pace_kernel_params(const PaceControll
 }
 }  // namespace
 
-bool pace_edit_is_one_kernel(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
-                             const PaceEditFlags& flags, const TensorList& in) {
+std::optional<TensorList> pace_edit_on_lf_kernels(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
+                                                  const PaceEditFlags& flags, const TensorList& in) {
+  if (in.empty() || !in[0].is_cuda()) return std::nullopt;
   const auto p = pace_kernel_params(cfg, leaders, flags);
-  return p && lf::kernels::fused_pace_edit_applies(*p, in);
+  if (!p || !lf::kernels::fused_pace_edit_applies(*p, in)) return std::nullopt;
+  return lf::kernels::fused_pace_edit(*p, in);
 }
 
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in) {
   LF_CHECK(in.size() == kNumInputs, "pace_edit: got {} inputs, expected {}", in.size(), kNumInputs);
-  if (const auto p = pace_kernel_params(cfg, leaders, flags); p && lf::kernels::fused_pace_edit_applies(*p, in))
-    return lf::kernels::fused_pace_edit(*p, in);
+  if (auto fused = pace_edit_on_lf_kernels(cfg, leaders, flags, in)) return std::move(*fused);
   const auto& x0_in = in[0];                                                      // (B, T, 524)
   const auto& x_t = in[1];                                                        // (B, T, 524)
   const auto& sqrt_abar = in[2];                                                  // (1)

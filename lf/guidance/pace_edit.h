@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "lf/core/cuda_graph.h"
@@ -34,11 +35,12 @@ struct PaceEditFlags {
 TensorList pace_edit(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders, const PaceEditFlags& flags,
                      const TensorList& in);
 
-/// Whether pace_edit runs these inputs as lf's one CUDA kernel (lf/kernels/pace_ops.h; pace.kernels
+/// pace_edit on lf's CUDA kernels (lf/kernels/pace_ops.h) where they cover these inputs (pace.kernels
 /// auto, a build with the kernels, CUDA inputs, the closed-form SGD, no turn term, no floor term at
-/// this step): then it needs no graph of its own. Elsewhere pace_edit runs LibTorch's ops.
-bool pace_edit_is_one_kernel(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
-                             const PaceEditFlags& flags, const TensorList& in);
+/// this step): then no graph is needed. nullopt elsewhere, having run nothing; pace_edit then runs
+/// LibTorch's ops.
+std::optional<TensorList> pace_edit_on_lf_kernels(const PaceControllerConfig& cfg, const std::vector<int64_t>& leaders,
+                                                  const PaceEditFlags& flags, const TensorList& in);
 
 /// The turn term: feat (B, T, 262) the leader's denormalised x0, tgt (B, T, 3) its target root path
 /// (metres), frame_w (B, T, 1) 1 on constrained frames. Per frame, the yaw from the heading of the

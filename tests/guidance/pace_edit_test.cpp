@@ -193,11 +193,11 @@ TEST(PaceEdit, OnCudaTheGraphedEditGivesTheEagerNumbers) {
     EXPECT_LT((eager[i].cpu() - cpu[i]).abs().max().item<double>(), 1e-3) << "output " << i;
 }
 
-// lf's one-kernel edit (pace.kernels: auto, lf/kernels/pace_ops.h) against LibTorch's ops on the
+// lf's kernels for the edit (pace.kernels: auto, lf/kernels/pace_ops.h) against LibTorch's ops on the
 // same device, over the flags and config fields it covers, a batch whose samples are constrained
 // on different frames (the masked filter's edges) and two lengths (the median of an even and an
 // odd count).
-TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
+TEST(PaceEdit, OnCudaLfsKernelEditGivesLibTorchsNumbers) {
   if (!torch::cuda::is_available() || !lf::kernels::lf_kernels_built()) GTEST_SKIP() << "needs CUDA and lf's CUDA kernels";
   const torch::Device cuda(torch::kCUDA, 0);
   Case k;
@@ -235,12 +235,12 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
       v.set(cfg);
       auto torch_cfg = cfg;
       torch_cfg.kernels = "torch";
-      ASSERT_TRUE(pace_edit_is_one_kernel(cfg, v.leaders, v.flags, in)) << v.what;
-      EXPECT_FALSE(pace_edit_is_one_kernel(torch_cfg, v.leaders, v.flags, in)) << v.what;
       const int64_t before = lf::kernels::fused_pace_edit_launches();
+      EXPECT_FALSE(pace_edit_on_lf_kernels(torch_cfg, v.leaders, v.flags, in)) << v.what;
       const auto got = pace_edit(cfg, v.leaders, v.flags, in);
-      EXPECT_EQ(lf::kernels::fused_pace_edit_launches() - before, 1) << v.what;
+      ASSERT_EQ(lf::kernels::fused_pace_edit_launches() - before, 1) << v.what << ": pace_edit ran lf's kernels";
       const auto want = pace_edit(torch_cfg, v.leaders, v.flags, in);
+      EXPECT_EQ(lf::kernels::fused_pace_edit_launches() - before, 1) << v.what << ": torch ran LibTorch's ops";
       const auto edit = (want[0] - in[0]).abs().max().item<double>();
       EXPECT_GT(edit, 1e-2) << v.what << ": the edit moved x0";
       for (size_t i = 0; i < 3; ++i) {
@@ -254,9 +254,11 @@ TEST(PaceEdit, OnCudaLfsOneKernelEditGivesLibTorchsNumbers) {
     for (auto* c : {&adam, &turn, &floor}) c->kernels = "auto";
     adam.optimizer = "adam";
     turn.turn_weight = 0.5;
-    EXPECT_FALSE(pace_edit_is_one_kernel(adam, {0}, no_floor, in));
-    EXPECT_FALSE(pace_edit_is_one_kernel(turn, {0}, no_floor, in));
-    EXPECT_FALSE(pace_edit_is_one_kernel(floor, {0}, PaceEditFlags{}, in)) << "the floor term at this step";
+    const int64_t before = lf::kernels::fused_pace_edit_launches();
+    EXPECT_FALSE(pace_edit_on_lf_kernels(adam, {0}, no_floor, in));
+    EXPECT_FALSE(pace_edit_on_lf_kernels(turn, {0}, no_floor, in));
+    EXPECT_FALSE(pace_edit_on_lf_kernels(floor, {0}, PaceEditFlags{}, in)) << "the floor term at this step";
+    EXPECT_EQ(lf::kernels::fused_pace_edit_launches(), before);
   }
 }
 
@@ -264,7 +266,7 @@ TEST(PaceEdit, OffCudaTheEditIsLibTorchsOps) {
   Case k;
   PaceControllerConfig cfg;
   EXPECT_EQ(cfg.kernels, "auto") << "the default: lf's kernels where they apply";
-  EXPECT_FALSE(pace_edit_is_one_kernel(cfg, {0}, PaceEditFlags{}, k.inputs()));
+  EXPECT_FALSE(pace_edit_on_lf_kernels(cfg, {0}, PaceEditFlags{}, k.inputs()));
   cfg.kernels = "gpu";
   EXPECT_THROW(cfg.validate(), lf::Error);
 }
