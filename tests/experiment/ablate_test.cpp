@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -107,14 +108,30 @@ void add_stand_ins(AblateConfig& cfg) {
 // Every table of docs/guidance.md and docs/training.md names its configs/ablate file; a key renamed
 // since, a trajectory moved or a variant misspelt would only show when that cell came to run. Each
 // shipped ablation resolves every cell here exactly as `lf ablate` does before it starts.
+/// True when one of the ablation's overrides names a file in the shared folder (../shared/...).
+bool reads_the_shared_folder(const AblateConfig& cfg) {
+  for (const auto& s : cfg.set)
+    if (s.find("../shared/") != std::string::npos) return true;
+  return false;
+}
+
 TEST(Ablate, EveryShippedAblationResolvesEveryCell) {
   InSourceRoot here;
-  int64_t files = 0, cells = 0;
+  int64_t files = 0, cells = 0, need_shared = 0;
   for (const auto& e : std::filesystem::directory_iterator("configs/ablate")) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
     AblateConfig cfg;
     io::load_config(e.path().string(), cfg);
+    if (reads_the_shared_folder(cfg) && !lf::test::have_shared()) {
+      // Without the shared folder (a clone of the repository alone) its cells cannot resolve; under
+      // CI the folder is there and they are checked.
+      ASSERT_FALSE(lf::test::in_ci()) << "CI: the shared folder is missing: " << lf::test::shared_root();
+      std::printf("[ SKIPPED  ] %s reads %s, which is missing\n", e.path().string().c_str(),
+                  lf::test::shared_root().c_str());
+      ++need_shared;
+      continue;
+    }
     add_stand_ins(cfg);
     std::vector<GenerateConfig> gen;
     std::vector<EvalConfig> eval;
@@ -125,7 +142,7 @@ TEST(Ablate, EveryShippedAblationResolvesEveryCell) {
     cells += static_cast<int64_t>(c.size());
     ++files;
   }
-  EXPECT_GE(files, 28);
+  EXPECT_GE(files + need_shared, 28);
   EXPECT_GT(cells, 100);
 }
 
