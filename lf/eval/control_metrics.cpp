@@ -77,6 +77,29 @@ double foot_contact_ratio(const torch::Tensor& joints) {
   return (y < kSkateHeightM).any(-1).to(torch::kFloat64).mean().item<double>();
 }
 
+double root_speed(const torch::Tensor& joints, double fps) {
+  check_motion(joints, "root_speed", 2);
+  LF_CHECK(fps > 0, "root_speed: got fps {}, expected > 0", fps);
+  auto root = joints.detach().to(torch::kCPU, torch::kFloat64).select(1, lf::motion::kRootJoint)
+                  .index_select(-1, torch::tensor({0, 2}, torch::kLong));         // (T, 2)
+  const int64_t T = root.size(0);
+  auto step = (root.narrow(0, 1, T - 1) - root.narrow(0, 0, T - 1)).norm(2, -1);  // (T - 1)
+  return step.mean().item<double>() * fps;
+}
+
+RootDistance root_distance(const torch::Tensor& a, const torch::Tensor& b) {
+  check_motion(a, "root_distance", 1);
+  check_motion(b, "root_distance", 1);
+  LF_CHECK(a.size(0) == b.size(0), "root_distance: the two people have {} and {} frames, expected the same",
+           a.size(0), b.size(0));
+  auto xz = [](const torch::Tensor& j) {
+    return j.detach().to(torch::kCPU, torch::kFloat64).select(1, lf::motion::kRootJoint)
+        .index_select(-1, torch::tensor({0, 2}, torch::kLong));                   // (T, 2)
+  };
+  auto d = (xz(a) - xz(b)).norm(2, -1);                                             // (T)
+  return {d.min().item<double>(), d.mean().item<double>(), d.max().item<double>()};
+}
+
 double pelvis_height(const torch::Tensor& joints) {
   check_motion(joints, "pelvis_height", 1);
   auto j = joints.detach().to(torch::kCPU, torch::kFloat64);                     // (T, 22, 3)

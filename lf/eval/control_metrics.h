@@ -50,6 +50,17 @@ double foot_skating_ratio(const torch::Tensor& joints, double fps = kDefaultFps)
 /// share of frames the skating ratio can see. joints (T, 22, 3), T >= 1.
 double foot_contact_ratio(const torch::Tensor& joints);
 
+/// Mean horizontal (x, z) speed of the pelvis over the T - 1 frame transitions (m/s): whether a person
+/// walks, and at what pace. joints (T, 22, 3), T >= 2.
+double root_speed(const torch::Tensor& joints, double fps = kDefaultFps);
+
+/// Horizontal (x, z) distance between two people's pelvises over the frames (m).
+struct RootDistance {
+  double min_m = 0, mean_m = 0, max_m = 0;
+};
+/// a, b (T, 22, 3), the same T >= 1.
+RootDistance root_distance(const torch::Tensor& a, const torch::Tensor& b);
+
 /// Median over frames of the pelvis's height above the lowest of its four foot joints (m): how
 /// upright the body stands. A body moved along a path can keep its bone lengths and its feet on the
 /// floor while it sinks into a crouch; this is the cost the other measures miss. About 0.85 m for

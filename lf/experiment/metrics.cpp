@@ -2,6 +2,8 @@
 #include "lf/experiment/metrics.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 #include "lf/core/error.h"
@@ -13,6 +15,7 @@ namespace lf::experiment {
 namespace {
 
 using lf::motion::kPersons;
+constexpr double kStandingSpeedMps = 1e-3;  ///< a leader slower than this has no pace to follow
 
 io::Json errors_json(const eval::TrajectoryErrors& e) {
   io::Json j = io::Json::object();
@@ -110,8 +113,25 @@ io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarge
   m.set("bone_length_std_m", bones);
   m.set("foot_contact_ratio", contact);
   m.set("pelvis_height_m", pelvis);
+  const auto dist = eval::root_distance(j[0], j[1]);
+  m.set("pair_distance_min_m", dist.min_m);
+  m.set("pair_distance_mean_m", dist.mean_m);
+  m.set("pair_distance_max_m", dist.max_m);
+  std::vector<double> speed(kPersons, 0.0);
+  if (T >= 2) {
+    io::Json speeds = io::Json::array();
+    for (int64_t p = 0; p < kPersons; ++p) {
+      speed[static_cast<size_t>(p)] = eval::root_speed(j[p], fps);
+      speeds.push_back(speed[static_cast<size_t>(p)]);
+    }
+    m.set("root_speed_mps", speeds);
+  }
   if (leaders.size() == 1 && T >= 2) {
     const int64_t follower = 1 - leaders.front().person;
+    // Whether the follower goes along: its pace against the leader's (NaN for a leader that stands).
+    const double lead_speed = speed[static_cast<size_t>(leaders.front().person)];
+    m.set("follower_speed_ratio", lead_speed > kStandingSpeedMps ? speed[static_cast<size_t>(follower)] / lead_speed
+                                                                 : std::numeric_limits<double>::quiet_NaN());
     m.set("follower_foot_skating_ratio", eval::foot_skating_ratio(j[follower], fps));
     m.set("follower_bone_length_std_m", eval::bone_length_std(j[follower]));
     m.set("follower_foot_contact_ratio", eval::foot_contact_ratio(j[follower]));
@@ -145,6 +165,9 @@ std::string metrics_summary(const io::Json& m) {
                        100 * m.at("bone_length_std_m")[static_cast<size_t>(p)].as_number(),
                        ph.is_number() ? ph.as_number() : -1.0);
   }
+  if (m.contains("follower_speed_ratio") && std::isfinite(num(m, "follower_speed_ratio")))
+    out += fmt::format(" | follower at {:.2f} x the leader's pace", num(m, "follower_speed_ratio"));
+  out += fmt::format(" | {:.2f}-{:.2f} m apart", num(m, "pair_distance_min_m"), num(m, "pair_distance_max_m"));
   out += fmt::format(" | penetration {:.0f}/{:.0f} frames", num(m, "penetration_frames"), num(m, "frames"));
   if (m.contains("group"))  // a leader and its followers: any of their pairs
     out += fmt::format(" (per pair; any of the {} people: {:.0f}/{:.0f})", m.at("group").at("people").as_number(),

@@ -28,8 +28,11 @@ struct LeaderTarget {
 ///   leader_foot_skating_ratio, leader_bone_length_std_m (mean over the leaders) and "leaders":
 ///   [{person (1-based), controlled_frames, the same seven}]; one leader: follower_foot_skating_ratio,
 ///   follower_bone_length_std_m;
+///   follower_speed_ratio (its mean root speed / the leader's);
 ///   always: frames, penetration_frames, penetration_ratio, max_penetration_m, mean_penetration_m,
-///   foot_skating_ratio [p1, p2], bone_length_std_m [p1, p2].
+///   foot_skating_ratio [p1, p2], foot_contact_ratio [p1, p2], bone_length_std_m [p1, p2],
+///   pelvis_height_m [p1, p2], root_speed_mps [p1, p2] (T >= 2), pair_distance_min_m / _mean_m / _max_m
+///   (horizontal pelvis distance).
 io::Json pair_metrics(const torch::Tensor& joints, const std::vector<LeaderTarget>& leaders,
                       const motion::CapsuleConfig& capsules, double fps = guidance::kDefaultFps);
 

@@ -151,6 +151,37 @@ TEST(RootJitter, IsZeroOnAStraightWalkAndTheSizeOfAFrameToFrameJump) {
   EXPECT_EQ(le::root_jitter(j.narrow(0, 0, 4)), 0.0);  // shorter than a window
 }
 
+TEST(RootSpeed, IsTheMeanHorizontalPelvisSpeedAndIgnoresHeight) {
+  constexpr int64_t kT = 31;
+  auto j = torch::zeros({kT, 22, 3}, torch::kFloat64);
+  // 3 cm a frame along x and 4 cm along z: 5 cm a frame, 1.5 m/s at 30 fps; bobbing up and down
+  // (y) is not walking and does not count.
+  auto t = torch::arange(kT, torch::kFloat64);
+  j.select(1, 0).select(-1, 0).copy_(t * 0.03);
+  j.select(1, 0).select(-1, 2).copy_(t * 0.04);
+  j.select(1, 0).select(-1, 1).copy_(0.9 + 0.05 * (t * 0.7).sin());
+  EXPECT_NEAR(le::root_speed(j), 1.5, 1e-9);
+  EXPECT_NEAR(le::root_speed(j, 20.0), 1.0, 1e-9);
+  // Standing still from frame 15 on (where it already is): 15 of the 30 transitions move, half the pace.
+  auto half = j.clone();
+  half.narrow(0, 16, 15).select(1, 0).narrow(-1, 0, 1).fill_(0.45);
+  half.narrow(0, 16, 15).select(1, 0).narrow(-1, 2, 1).fill_(0.6);
+  EXPECT_NEAR(le::root_speed(half), 0.75, 1e-9);
+  EXPECT_THROW(le::root_speed(j.narrow(0, 0, 1)), lf::Error);
+}
+
+TEST(RootDistance, IsTheHorizontalPelvisDistanceOverTheFrames) {
+  auto a = torch::zeros({3, 22, 3}, torch::kFloat64);
+  auto b = a.clone();
+  b.select(1, 0).select(-1, 0).copy_(torch::tensor({0.5, 1.0, 3.0}, torch::kFloat64));
+  b.select(1, 0).select(-1, 1).fill_(2.0);  // height does not count
+  const auto d = le::root_distance(a, b);
+  EXPECT_NEAR(d.min_m, 0.5, 1e-12);
+  EXPECT_NEAR(d.mean_m, 1.5, 1e-12);
+  EXPECT_NEAR(d.max_m, 3.0, 1e-12);
+  EXPECT_THROW(le::root_distance(a, b.narrow(0, 0, 2)), lf::Error);
+}
+
 TEST(BoneLengthStd, ConstantAndOneVaryingBone) {
   torch::manual_seed(1);
   auto pose = torch::randn({1, 22, 3}, torch::kFloat64);
