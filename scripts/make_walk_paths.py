@@ -9,7 +9,9 @@ scaled to 0.6 and 1.0 m/s (docs/guidance.md "Is it the pace?"). `--gentle` write
 gentle/<name>.csv (and <name>_left.csv): four 5 m paths at 1.0 m/s whose turns a walker takes at that
 pace (lateral acceleration at most 1.0 m/s^2, against 2.4-4.1 for the tight curves scaled to 1.0 m/s;
 docs/guidance.md "Paths a walker can follow").
-Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow | --gentle]"""
+`--heldout` writes heldout/<name>.csv (and _left): two walking paths at about 1 m/s that no setting was
+tuned on, for checking the guidance's bounds away from the paths it was tuned on.
+Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow | --gentle | --heldout]"""
 import sys
 import os
 import numpy as np
@@ -48,6 +50,17 @@ def curve(name):
         z = 5.0 * t
         u = np.clip((z - 1.0) / 3.0, 0, 1)
         x = 1.0 * (u - np.sin(2 * np.pi * u) / (2 * np.pi))
+    elif name == "bend_left":  # held out: 1.5 m ahead, 70 degrees of a 2 m circle to -X, then straight
+        s = 5.2 * t
+        a, r, turn = 1.5, 2.0, np.radians(70)
+        th = np.clip(s - a, 0, r * turn) / r
+        rest = np.maximum(s - a - r * turn, 0)
+        z = np.minimum(s, a) + r * np.sin(th) + rest * np.cos(turn)
+        x = -(r - r * np.cos(th)) - rest * np.sin(turn)
+    elif name == "diagonal_weave":  # held out: 4.5 m along the diagonal, weaving +-0.3 m once and a half
+        d = 4.5 * t
+        w = 0.3 * np.sin(3 * np.pi * t)
+        x, z = (d - w) / np.sqrt(2), (d + w) / np.sqrt(2)
     elif name == "line":      # straight, 5 m
         z, x = 5.0 * t, 0.0 * t
     else:
@@ -95,6 +108,8 @@ if __name__ == "__main__" and "--long" in sys.argv:
     print(path)
 elif __name__ == "__main__" and "--gentle" in sys.argv:
     write_paths(["arc", "wide_s", "corner", "lane_change"], "gentle", " --gentle")
+elif __name__ == "__main__" and "--heldout" in sys.argv:
+    write_paths(["bend_left", "diagonal_weave"], "heldout", " --heldout")
 elif __name__ == "__main__" and "--slow" in sys.argv:
     os.makedirs(os.path.join(OUT, "slow"), exist_ok=True)
     for name in ["s_curve", "figure_eight", "spiral", "zigzag"]:
