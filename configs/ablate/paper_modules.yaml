@@ -3,6 +3,7 @@ kind: eval
 method: guided
 base: configs/eval/interhuman.yaml
 set:
+  - generate.guidance.preset=paper   # the paper's schedule: these are the paper's tables
   - generate.guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
   - generate.guidance.adapter.iters=30
   - generate.guidance.adapter.lr=0.02

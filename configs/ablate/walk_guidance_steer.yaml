@@ -6,6 +6,14 @@
 kind: generate
 base: configs/generate/builtin.yaml
 set:
+  # builtin.yaml's guidance when this table was measured: the paper's schedule with the x0 edit
+  # stopped before the last step and that step steered (guidance.preset: walk, the defaults since,
+  # also drops the skeleton term and plants the follower's feet; docs/guidance.md "Presets")
+  - guidance.preset=paper
+  - "guidance.pace.window=[0.7,0.01]"
+  - guidance.pace.opt_steps=window
+  - "guidance.pace.steer_window=[0,0]"
+  - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
   # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]

@@ -8,6 +8,7 @@
 # adapter.text_only off for those. Held-out numbers in docs/training.md "Held-out numbers".
 base: configs/generate/builtin.yaml
 set:
+  - guidance.preset=paper           # the feet term as measured: both people, the last step, text only too
   - guidance.feet.enabled=true
   - guidance.feet.iters=4
   - guidance.adapter.text_only=true

@@ -1,6 +1,8 @@
 # lf eval: InterGen's evaluation protocol (spec §5.2) on the InterHuman test split with the released
 # InterGen and InterCLIP checkpoints, for ground truth, text-only InterGen and Leader-Follower
-# guidance (leader = person 1 on its ground-truth root path) — the paper's Table 1 setting.
+# guidance (leader = person 1 on its ground-truth root path) — the paper's Table 1 setting, with the
+# library's default guidance (guidance.preset: walk); --set generate.guidance.preset=paper runs the
+# paper's own schedule.
 # Weights and data are not in the repository: docs/evaluation.md says where to get and convert them.
 generate:
   assets:

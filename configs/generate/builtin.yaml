@@ -33,16 +33,8 @@ long_take:
   window: 150
   overlap: 30
 seed: 0
-# The leader walks the path instead of being carried along it (docs/guidance.md "Steering the
-# leader's walk"): the Pace Controller's x0 edit (and its replacement of x_t) from t/T = 0.7 down to
-# the step before the last; the last step is the network's own prediction, at an x_t steered
-# through the network (2 gradient steps) so that it meets the path: the network puts the feet
-# under the body. 1.17x the unguided sample on the CPU (lf_bench; 1.7x on a GPU at batch 1,
-# docs/benchmarks.md); the library defaults (an x0 edit at
-# every step, no steering) meet the path to 1-2 cm and slide (skating 0.91-0.96 on these paths).
-guidance:
-  pace:
-    window: [0.7, 0.01]
-    opt_steps: window
-    steer_window: [0.0, 0.0]
-    steer_iters: 2
+# Guidance: the library's defaults (guidance.preset: walk, docs/guidance.md "Presets"): the Pace
+# Controller's x0 edit from t/T = 0.7 down to the step before the last, the last step the network's
+# own at an x_t steered onto the path (2 gradient steps through the network), and the follower's
+# planted feet held at 3 steps of t/T <= 0.2. `--set guidance.preset=paper` runs the paper's
+# schedule (an x0 edit at every step: the leader meets the path to 1-2 cm and slides).

@@ -20,8 +20,10 @@ seed: 0
 # trained model's leader walking (docs/guidance.md) feeds its edits back through a network whose output
 # does not depend sensibly on its input, and the sample diverges (circle, seed 3, length 60: leader
 # error 6e8 m). The tiny model is guided with the projection settings (lf's earlier defaults, no skeleton or floor
-# term), which are stable on any network.
+# term), which are stable on any network, on the paper's schedule (guidance.preset: paper; the walking
+# schedule's steering through the network needs a network that means something).
 guidance:
+  preset: paper
   pace:
     carry_edit: false
     smooth_sigma: 0

@@ -54,6 +54,9 @@ class FieldVisitor {
   virtual void field(const char* key, std::vector<std::string>& value, const FieldMeta& meta) = 0;
   /// A nested config; the visitor decides whether and how to recurse.
   virtual void group(const char* key, Config& sub, const std::string& help) = 0;
+  /// True for a visitor that writes values into the fields (a reader committing what it read): a
+  /// field whose value sets others (guidance.preset) acts on them only then.
+  virtual bool writes_fields() const { return false; }
 };
 
 /// Base of every config struct. Copyable value types; visit_fields() is the single field list.

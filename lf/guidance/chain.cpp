@@ -33,7 +33,8 @@ PaceTargets make_targets(const std::vector<Trajectory>& trajectories, const std:
 
 bool chain_acts(const GuidanceConfig& cfg, bool has_trajectories, bool has_constraints) {
   return (has_trajectories && (cfg.pace.enabled || cfg.adapter.enabled)) || (has_constraints && cfg.constraints.enabled) ||
-         (cfg.adapter.enabled && cfg.adapter.text_only) || (cfg.feet.enabled && cfg.feet.iters > 0);
+         (cfg.adapter.enabled && cfg.adapter.text_only) ||
+         (cfg.feet.enabled && cfg.feet.iters > 0 && (has_trajectories || cfg.feet.text_only));
 }
 
 GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajectory>& trajectories, int64_t batch,
@@ -45,8 +46,10 @@ GuidanceChain::GuidanceChain(const GuidanceConfig& cfg, const std::vector<Trajec
                                              timestep_map, diffusion_steps, seed);
     terms_.push_back(pace_.get());
   }
-  if (cfg.feet.enabled) {
-    feet_ = std::make_unique<FootPlant>(cfg.feet, normalizer, timestep_map, diffusion_steps);
+  if (cfg.feet.enabled && (guided || cfg.feet.text_only)) {
+    const auto leaders = leader_persons(cfg.pace.leader);
+    const int64_t leader = leaders.size() == 1 ? leaders.front() : -1;  // whom feet.persons "follower" leaves out
+    feet_ = std::make_unique<FootPlant>(cfg.feet, normalizer, timestep_map, diffusion_steps, leader);
     terms_.push_back(feet_.get());
     if (pace_ && cfg.pace.steer_iters > 0 && cfg.feet.pace_weight > 0) {  // its loss in the Pace Controller's passes
       auto shared = pace_->steer_steps();  // by k: both steer here

@@ -244,7 +244,9 @@ void FeetConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("enabled", enabled,
           {"steer x_t through the network so that feet touching the floor in the predicted x0 do not slide (text only "
            "or guided; the network moves the body, nothing is stamped on x0)"});
-  v.field("persons", persons, {"whose feet", {}, {"both", "1", "2"}});
+  v.field("persons", persons, {"whose feet (follower: the person pace.leader does not name; no one when it names both)",
+                               {}, {"both", "1", "2", "follower"}});
+  v.field("text_only", text_only, {"also run without a trajectory (false: guided generations only)"});
   v.field("window", window, {"steered steps {hi, lo} (window_unit); [0, 0] = the last step",
                              lf::Range{0, static_cast<double>(kMaxStepIndex)}});
   v.field("window_unit", window_unit, {"unit of window", {}, {"fraction", "step"}});
@@ -258,6 +260,9 @@ void FeetConfig::visit_fields(lf::FieldVisitor& v) {
   v.field("contact_height", contact_height,
           {"a foot joint below this height (m) in two frames in a row is planted (foot skating's test: 0.05)",
            lf::Range{0, 1}});
+  v.field("floor_weight", floor_weight,
+          {"the lowest foot joint's squared height (m², summed over frames) times this joins the slide: a body that "
+           "floats above the floor has feet the contact test does not see (0 = off)", lf::Range{0, 1e6}});
   v.field("pace_weight", pace_weight,
           {"at a step where the Pace Controller also steers x_t (guided), the slide times this weight joins the root "
            "loss (m²) in the Pace Controller's gradient passes, so the step costs no extra pass; 0 = the feet term "
@@ -265,20 +270,52 @@ void FeetConfig::visit_fields(lf::FieldVisitor& v) {
 }
 
 void FeetConfig::validate() const {
-  check_choice("feet.persons", persons, {"both", "1", "2"});
+  check_choice("feet.persons", persons, {"both", "1", "2", "follower"});
   check_choice("feet.window_unit", window_unit, {"fraction", "step"});
   check_window("feet", window, window_unit);
   LF_CHECK(num_steps >= 0 && iters >= 0 && rate >= 0 && rate <= 1 && max_step >= 0 && contact_height >= 0 &&
-               pace_weight >= 0,
-           "feet: num_steps ({}), iters ({}), max_step ({}), contact_height ({}) and pace_weight ({}) must be >= 0 and "
-           "rate ({}) in [0, 1]", num_steps, iters, max_step, contact_height, pace_weight, rate);
+               pace_weight >= 0 && floor_weight >= 0,
+           "feet: num_steps ({}), iters ({}), max_step ({}), contact_height ({}), pace_weight ({}) and floor_weight ({}) "
+           "must be >= 0 and rate ({}) in [0, 1]", num_steps, iters, max_step, contact_height, pace_weight, floor_weight,
+           rate);
 }
 
 void GuidanceConfig::visit_fields(lf::FieldVisitor& v) {
+  v.field("preset", preset,
+          {"the schedule: walk (the Pace Controller's x0 edit down to the step before the last, the last step steered "
+           "through the network; the leader steps) or paper (the x0 edit at every step, as the paper's Algorithm 1; "
+           "the leader meets the path to 1-2 cm and slides). Sets pace.window, opt_steps, steer_window, steer_iters, "
+           "bone_weight and feet.enabled, persons, text_only, window, num_steps, iters, pace_weight; keys given with it "
+           "override them", {}, {"walk", "paper"}});
+  // A reader has just set it: its values go in first, so that the keys read below override them.
+  if (v.writes_fields() && preset != applied_) apply_preset(preset);
   v.group("pace", pace, "Pace Controller (leader)");
   v.group("adapter", adapter, "Kinematic Synchronization Adapter (follower)");
   v.group("constraints", constraints, "joint contact plans and keep-out zones (used with a plan or zones)");
   v.group("feet", feet, "foot-plant steering (off by default)");
+}
+
+void GuidanceConfig::apply_preset(const std::string& name) {
+  check_choice("guidance.preset", name, {"walk", "paper"});
+  const bool walk = name == "walk";
+  pace.window = walk ? std::vector<double>{0.7, 0.01} : std::vector<double>{0.7, 0.3};
+  pace.opt_steps = walk ? "window" : "all";
+  pace.steer_window = walk ? std::vector<double>{0.0, 0.0} : std::vector<double>{0.5, 0.0};
+  pace.steer_iters = walk ? 2 : 0;
+  pace.bone_weight = walk ? 0.0 : 0.8;
+  feet.enabled = walk;
+  feet.persons = walk ? "follower" : "both";
+  feet.text_only = !walk;
+  feet.window = walk ? std::vector<double>{0.2, 0.0} : std::vector<double>{0.0, 0.0};
+  feet.num_steps = walk ? 3 : 0;
+  feet.iters = walk ? 2 : 4;
+  feet.pace_weight = walk ? 0.0 : 100.0;
+  preset = applied_ = name;
+}
+
+void GuidanceConfig::validate() const {
+  LF_CHECK(preset == applied_, "guidance.preset: set to \"{}\" without its values (the last applied: \"{}\"); call "
+           "GuidanceConfig::apply_preset(\"{}\") instead of assigning it", preset, applied_, preset);
 }
 
 std::vector<bool> window_steps(const std::vector<double>& window, const std::string& window_unit,

@@ -108,7 +108,8 @@ struct ConstraintConfig : lf::Config {
 /// do not slide. Off by default (InterGen's sampler); runs text only as well as guided.
 struct FeetConfig : lf::Config {
   bool enabled = false;
-  std::string persons = "both";            ///< "both" | "1" | "2": whose feet
+  std::string persons = "both";            ///< "both" | "1" | "2" | "follower" (the person pace.leader does not name)
+  bool text_only = true;                   ///< also run without a trajectory (false: guided generations only)
   std::vector<double> window{0.0, 0.0};    ///< {hi, lo} (window_unit): the steered steps; {0, 0}: the last
   std::string window_unit = "fraction";    ///< "fraction" | "step"
   int64_t num_steps = 0;                   ///< steered steps, evenly spread over window (0 = all of its steps)
@@ -116,18 +117,43 @@ struct FeetConfig : lf::Config {
   double rate = 1.0;                       ///< fraction of the slide each step removes to first order (Polyak step)
   double max_step = 0.05;                  ///< cap of a step's RMS change per x_t entry (normalised units; 0 = none)
   double contact_height = 0.05;            ///< a foot joint below this (m) in two frames in a row is planted
+  double floor_weight = 0;                 ///< the lowest foot's squared height (m²) × this joins the slide: the body stands on
+                                           ///< the floor, so that its planted feet are seen and held (0 = off)
   double pace_weight = 100;                ///< where the Pace Controller steers the same step: the slide × this joins
                                            ///< its loss, in its passes (0 = the term's own passes there too)
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
 };
 
+/// The schedules `guidance.preset` names. The preset sets the keys kPresetKeys lists; keys given after
+/// it (below it in a file, or a later --set) override them.
+///   "walk" (the default): the x0 edit of the Pace Controller from t/T = 0.7 down to the step before
+///          the last, the last step the network's own, at an x_t steered through it (2 gradient
+///          steps) onto the path; no skeleton term (it lifted the body off the floor); the follower's
+///          planted feet held by the foot-plant term at 3 steps of t/T <= 0.2 (2 passes each), on
+///          guided generations only (text only stays InterGen's sampler).
+///   "paper": the paper's Algorithm 1 as lf first implemented it: replacement in t/T 0.7-0.3 and the
+///          x0 edit at every step, the skeleton term on, nothing steered, no foot-plant term.
+inline constexpr const char* kPresetKeys[] = {
+    "pace.window",    "pace.opt_steps",  "pace.steer_window", "pace.steer_iters", "pace.bone_weight",
+    "feet.enabled",   "feet.persons",    "feet.text_only",    "feet.window",      "feet.num_steps",
+    "feet.iters",     "feet.pace_weight"};
+
 struct GuidanceConfig : lf::Config {
+  GuidanceConfig() { apply_preset("walk"); }
+  std::string preset = "walk";             ///< "walk" | "paper": the schedule (above)
   PaceControllerConfig pace;
   AdapterConfig adapter;
   ConstraintConfig constraints;
   FeetConfig feet;
   void visit_fields(lf::FieldVisitor& v) override;
+  void validate() const override;
+  /// Sets kPresetKeys to the preset's values (every other key is kept) and `preset` to its name.
+  /// Reading a config calls it when it reads `preset`; C++ callers call it instead of assigning it.
+  void apply_preset(const std::string& name);
+
+ private:
+  std::string applied_;                    ///< the preset whose values were last applied
 };
 
 /// Which respaced steps k (index k of the result) lie inside `window`. timestep_map: the sampling

@@ -24,15 +24,27 @@ torch::Tensor foot_slide_loss(const torch::Tensor& joints, double contact_height
   return (planted * horizontal).sum({1, 2});                                        // (B,)
 }
 
+torch::Tensor foot_floor_loss(const torch::Tensor& joints) {
+  LF_CHECK(joints.dim() == 4 && joints.size(2) == lf::motion::kNumJoints && joints.size(3) == 3,
+           "foot_floor_loss: joints must be (B, T, 22, 3), got {}", lf::detail::shape_str(joints.sizes().vec()));
+  auto idx = torch::tensor({static_cast<int64_t>(lf::motion::kFootLeft[1]), static_cast<int64_t>(lf::motion::kFootRight[1])},
+                           torch::TensorOptions().dtype(torch::kLong).device(joints.device()));
+  auto lowest = std::get<0>(joints.index_select(2, idx).select(3, kUp).min(2));     // (B, T)
+  return lowest.pow(2).sum(1);                                                      // (B,)
+}
+
 FootPlant::FootPlant(FeetConfig cfg, lf::motion::Normalizer normalizer, const std::vector<int64_t>& timestep_map,
-                     int64_t diffusion_steps)
+                     int64_t diffusion_steps, int64_t leader)
     : cfg_(std::move(cfg)), norm_(std::move(normalizer)) {
   cfg_.validate();
   in_.assign(timestep_map.size(), false);
   for (int64_t k : spread_steps(window_steps(cfg_.window, cfg_.window_unit, timestep_map, diffusion_steps), cfg_.num_steps))
     in_[static_cast<size_t>(k)] = true;
+  LF_CHECK(leader >= -1 && leader <= 1, "feet: leader {} (expected -1, 0 or 1)", leader);
   if (cfg_.persons == "both")
     persons_ = {0, 1};
+  else if (cfg_.persons == "follower")
+    persons_ = leader < 0 ? std::vector<int64_t>{} : std::vector<int64_t>{1 - leader};
   else
     persons_ = {cfg_.persons == "1" ? int64_t{0} : int64_t{1}};
 }
@@ -54,9 +66,10 @@ torch::Tensor FootPlant::slide(const torch::Tensor& x0) const {
   for (int64_t p : persons_) {
     auto j = lf::motion::positions(norm_d_->denormalize(x0.narrow(-1, p * lf::motion::kFeatDim, lf::motion::kFeatDim)));  // (B, T, 22, 3)
     auto lp = foot_slide_loss(j, cfg_.contact_height);                                                                    // (B,)
+    if (cfg_.floor_weight > 0) lp = lp + cfg_.floor_weight * foot_floor_loss(j);
     l = l.defined() ? l + lp : lp;
   }
-  return l;
+  return l.defined() ? l : torch::zeros({x0.size(0)}, x0.options());  // (B,): no one's feet
 }
 
 void FootPlant::skip_steps(const std::vector<bool>& skip) {
@@ -65,7 +78,9 @@ void FootPlant::skip_steps(const std::vector<bool>& skip) {
 }
 
 void FootPlant::before_model(lf::diffusion::StepState& s) {
-  if (s.k < 0 || s.k >= static_cast<int64_t>(in_.size()) || !in_[static_cast<size_t>(s.k)] || cfg_.iters == 0) return;
+  if (s.k < 0 || s.k >= static_cast<int64_t>(in_.size()) || !in_[static_cast<size_t>(s.k)] || cfg_.iters == 0 ||
+      (persons_.empty() && extra_.empty()))
+    return;
   LF_CHECK(s.denoise != nullptr && static_cast<bool>(*s.denoise),
            "feet: the sampler gave the hook no differentiable denoiser (StepState::denoise)");
   auto t = torch::full({s.x_t.size(0)}, s.t, torch::TensorOptions().dtype(torch::kLong).device(s.x_t.device()));

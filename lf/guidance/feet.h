@@ -25,17 +25,26 @@ namespace lf::guidance {
 /// the test.
 torch::Tensor foot_slide_loss(const torch::Tensor& joints, double contact_height);
 
+/// Σ over frames of the squared height of the lower of the two foot joints (L_Foot, R_Foot):
+/// joints (B, T, 22, 3) metres, Y up -> (B,) m². Zero for a body that stands on the floor in every
+/// frame; a body floating above it (or sunk below it) pays for its height. The gradient reaches only
+/// the lower foot of each frame, the one that carries the body.
+torch::Tensor foot_floor_loss(const torch::Tensor& joints);
+
 class FootPlant : public lf::diffusion::StepHook {
  public:
   /// timestep_map: the sampling schedule's k -> original t; diffusion_steps: the training T.
+  /// leader: 0 / 1 (person 1 / 2), or -1 for none or both; it names the person persons "follower" leaves
+  /// out (with -1, "follower" steers no one's feet).
   FootPlant(FeetConfig cfg, lf::motion::Normalizer normalizer, const std::vector<int64_t>& timestep_map,
-            int64_t diffusion_steps);
+            int64_t diffusion_steps, int64_t leader = -1);
 
   void before_model(lf::diffusion::StepState& s) override;
   /// Records the slide of the network's x0 at the steered x_t (one host read per steered step).
   void after_model(lf::diffusion::StepState& s) override;
 
-  /// The steered persons' foot_slide_loss summed: x0 (B, T, 524) normalised -> (B,), differentiable.
+  /// The steered persons' foot_slide_loss (plus floor_weight × foot_floor_loss) summed: x0 (B, T, 524)
+  /// normalised -> (B,), differentiable.
   torch::Tensor slide(const torch::Tensor& x0) const;
   /// slide plus the added terms: x0 (B, T, 524) normalised -> (B,),
   /// differentiable.

@@ -99,6 +99,8 @@ class ReadVisitor : public FieldVisitor {
     cfg.visit_fields(*this);
   }
 
+  bool writes_fields() const override { return commit_; }
+
   void field(const char* k, bool& v, const FieldMeta& m) override {
     const auto* e = find(k);
     if (!e) return;

@@ -17,3 +17,4 @@ lf_add_test(lf_inference_tests SOURCES inference_test.cpp DEPS lf::experiment LA
 lf_add_test(lf_long_take_tests SOURCES long_take_test.cpp DEPS lf::experiment LABELS unit)
 lf_add_test(lf_shipped_configs_tests SOURCES shipped_configs_test.cpp DEPS lf::experiment lf::train lf::data LABELS unit)
 lf_add_test(lf_builtin_feet_tests SOURCES builtin_feet_test.cpp DEPS lf::experiment LABELS unit)
+lf_add_test(lf_builtin_walk_tests SOURCES builtin_walk_test.cpp DEPS lf::experiment LABELS unit)

@@ -32,8 +32,8 @@ double root_speed(const torch::Tensor& joints, int64_t p) {
 }
 
 TEST(BuiltinFeet, TextOnlyTheFeetTermHalvesTheSlideAtTheSamePaceWithTheBodyWhole) {
-  auto off = test::builtin_config({});
-  auto on = test::builtin_config({"guidance.feet.enabled=true"});  // the last step, 4 passes
+  auto off = test::builtin_paper_steered_config({});
+  auto on = test::builtin_paper_steered_config({"guidance.feet.enabled=true"});  // the last step, 4 passes
   const auto ro = generate(off), rn = generate(on);
   std::printf("[feet] text only: skating %.3f / %.3f -> %.3f / %.3f, bones %.2f / %.2f -> %.2f / %.2f cm, "
               "speed %.2f / %.2f -> %.2f / %.2f m/s\n",
@@ -62,8 +62,8 @@ TEST(BuiltinFeet, TextOnlyTheFeetTermHalvesTheSlideAtTheSamePaceWithTheBodyWhole
 
 TEST(BuiltinFeet, GuidedInThePaceControllersPassesTheLeaderAndFollowerSlideLess) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/gentle/corner.csv") + "]";
-  auto off = test::builtin_config({tr});
-  auto on = test::builtin_config({tr, "guidance.feet.enabled=true"});  // the last step, in the Pace passes
+  auto off = test::builtin_paper_steered_config({tr});
+  auto on = test::builtin_paper_steered_config({tr, "guidance.feet.enabled=true"});  // the last step, in the Pace passes
   const auto ro = generate(off), rn = generate(on);
   const auto &mo = ro.metrics, &mn = rn.metrics;
   std::printf("[feet] corner: err %.3f -> %.3f m, leader skating %.3f -> %.3f, follower %.3f -> %.3f, bones %.2f cm\n",
@@ -85,10 +85,10 @@ TEST(BuiltinFeet, GuidedInThePaceControllersPassesTheLeaderAndFollowerSlideLess)
 
 TEST(BuiltinFeet, WithoutAPathTheAdapterKeepsAFaceToFacePairApart) {
   const std::string text = "text=two people face each other; one person bows energetically and the other bows proudly.";
-  auto off = test::builtin_config({text});
-  auto on = test::builtin_config({text, "guidance.adapter.text_only=true"});
+  auto off = test::builtin_paper_steered_config({text});
+  auto on = test::builtin_paper_steered_config({text, "guidance.adapter.text_only=true"});
   // configs/eval/heldout_builtin_planted.yaml's sampler: a smoother offset and the feet planted.
-  auto planted = test::builtin_config({text, "guidance.adapter.text_only=true", "guidance.adapter.smooth_sigma=30",
+  auto planted = test::builtin_paper_steered_config({text, "guidance.adapter.text_only=true", "guidance.adapter.smooth_sigma=30",
                                        "guidance.adapter.iters=30", "guidance.adapter.num_steps=3",
                                        "guidance.feet.enabled=true"});
   const auto mo = generate(off).metrics, mn = generate(on).metrics, mp = generate(planted).metrics;

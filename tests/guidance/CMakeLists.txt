@@ -14,3 +14,4 @@ lf_add_test(lf_steer_tests SOURCES steer_test.cpp DEPS lf::guidance lf::eval lf:
 target_compile_definitions(lf_steer_tests PRIVATE LF_GOLDEN_TINY_ARCHIVE="${CMAKE_BINARY_DIR}/golden/intergen-tiny.pt")
 lf_add_test(lf_pace_edit_tests SOURCES pace_edit_test.cpp DEPS lf::guidance lf::io lf::kernels LABELS golden)
 lf_add_test(lf_feet_tests SOURCES feet_test.cpp DEPS lf::guidance LABELS unit)
+lf_add_test(lf_preset_tests SOURCES preset_test.cpp DEPS lf::guidance lf::io LABELS unit)

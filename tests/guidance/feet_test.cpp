@@ -121,6 +121,81 @@ TEST(FootPlant, SteersOnlyThePlantedFeetsHorizontalChannelsAndRemovesTheSlide) {
   EXPECT_TRUE(late.stats().empty());
 }
 
+// "follower" is the person pace.leader does not name: with leader 1 the term steers person 2's feet
+// only, with leader 2 person 1's, with no single leader no one's (and it leaves x_t as it was).
+TEST(FootPlant, TheFollowerIsThePersonTheLeaderDoesNotName) {
+  const int64_t T = 6;
+  auto x = torch::zeros({1, T, motion::kPairDim});                    // (B, T, 524)
+  for (int64_t p = 0; p < 2; ++p)                                       // both people's left feet slide
+    x.narrow(-1, p * motion::kFeatDim, motion::kFeatDim)[0].select(1, kLeft * 3 + 0).copy_(torch::arange(T) * 0.02);
+  FeetConfig cfg;
+  cfg.enabled = true;
+  cfg.persons = "follower";
+  cfg.window = {1, 0};
+  cfg.iters = 1;
+  cfg.max_step = 0;
+  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  const std::vector<int64_t> map{0, 500};
+  diffusion::DenoiseFn id = [](const torch::Tensor& xt, const torch::Tensor&) { return xt; };
+  for (int64_t leader : {0, 1, -1}) {
+    FootPlant hook(cfg, norm, map, 1000, leader);
+    diffusion::StepState s;
+    s.k = 1;
+    s.t = 500;
+    s.x_t = x.clone();
+    s.denoise = &id;
+    hook.before_model(s);
+    auto moved = (s.x_t - x).abs().sum(std::vector<int64_t>{0, 1}) > 0;  // (524)
+    const bool p1 = moved.narrow(0, 0, motion::kFeatDim).any().item<bool>();
+    const bool p2 = moved.narrow(0, motion::kFeatDim, motion::kFeatDim).any().item<bool>();
+    EXPECT_EQ(p1, leader == 1) << "leader " << leader;
+    EXPECT_EQ(p2, leader == 0) << "leader " << leader;
+  }
+}
+
+// feet.text_only: false keeps the term off text-only generations (InterGen's sampler), on with a path.
+TEST(GuidanceChainActs, TheFeetTermWithoutTextOnlyActsOnlyWithAPath) {
+  GuidanceConfig g;
+  g.apply_preset("paper");
+  g.adapter.enabled = false;
+  g.feet.enabled = true;
+  g.feet.text_only = false;
+  EXPECT_FALSE(chain_acts(g, false, false));
+  EXPECT_TRUE(chain_acts(g, true, false));
+  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+  const std::vector<int64_t> map{0, 500};
+  EXPECT_EQ(GuidanceChain(g, {}, 1, norm, map, 1000).feet(), nullptr);
+  Trajectory path;
+  path.points = torch::zeros({6, 3});
+  path.mask = torch::ones({6, 3}, torch::kBool);
+  EXPECT_NE(GuidanceChain(g, {path}, 1, norm, map, 1000).feet(), nullptr);
+  g.feet.text_only = true;
+  EXPECT_TRUE(chain_acts(g, false, false));
+}
+
+TEST(FootFloor, IsTheLowerFootsSquaredHeightWithAnExactGradient) {
+  auto j = torch::zeros({1, 3, motion::kNumJoints, 3}, torch::kFloat64);  // (B, T, 22, 3)
+  const double ly[] = {0.04, 0.2, -0.01}, ry[] = {0.1, 0.03, 0.05};      // lower: 0.04, 0.03, -0.01
+  for (int t = 0; t < 3; ++t) {
+    j[0][t][kLeft][1] = ly[t];
+    j[0][t][kRight][1] = ry[t];
+    j[0][t][0][1] = 0.9;  // the pelvis: not a foot
+  }
+  EXPECT_NEAR(foot_floor_loss(j).item<double>(), 0.04 * 0.04 + 0.03 * 0.03 + 0.01 * 0.01, 1e-12);
+  j.requires_grad_(true);
+  auto g = torch::autograd::grad({foot_floor_loss(j).sum()}, {j})[0];
+  EXPECT_NEAR(g[0][1][kLeft][1].item<double>(), 0.0, 1e-12);  // the higher foot of frame 1 carries no body
+  const double h = 1e-6;
+  for (auto [t, k] : std::vector<std::array<int64_t, 2>>{{0, kLeft}, {1, kRight}, {2, kLeft}}) {
+    auto jp = j.detach().clone(), jm = j.detach().clone();
+    jp[0][t][k][1] += h;
+    jm[0][t][k][1] -= h;
+    const double fd = (foot_floor_loss(jp).item<double>() - foot_floor_loss(jm).item<double>()) / (2 * h);
+    EXPECT_NEAR(g[0][t][k][1].item<double>(), fd, 1e-6) << "t " << t << " joint " << k;
+  }
+  EXPECT_THROW(foot_floor_loss(j.detach().squeeze(0)), lf::Error);
+}
+
 TEST(FootPlant, ABadSettingIsOneErrorNamingItsField) {
   FeetConfig cfg;
   cfg.persons = "3";
@@ -137,6 +212,7 @@ TEST(FootPlant, ABadSettingIsOneErrorNamingItsField) {
 // feet term or the text-only adapter make it act.
 TEST(GuidanceChainActs, TextOnlyActsOnlyWithATextOnlyTerm) {
   GuidanceConfig g;
+  g.apply_preset("paper");
   EXPECT_FALSE(chain_acts(g, false, false));
   EXPECT_TRUE(chain_acts(g, true, false));
   EXPECT_TRUE(chain_acts(g, false, true));
@@ -161,6 +237,7 @@ TEST(GuidanceChainActs, TheSteerWeightFindsAPassOrIsReportedUnused) {
   path.points = torch::zeros({6, 3});
   path.mask = torch::ones({6, 3}, torch::kBool);
   GuidanceConfig g;
+  g.apply_preset("paper");
   g.adapter.steer_weight = 1;
   g.adapter.text_only = true;
   EXPECT_TRUE(GuidanceChain(g, {}, 1, norm, map, 1000).steer_weight_unused());    // text only, nothing steers

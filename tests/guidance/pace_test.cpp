@@ -132,6 +132,7 @@ TEST(GuidanceConfigTest, ValidationAndKeys) {
 /// channels makes its DDIM update diverge (defaults are for trained networks, docs/guidance.md).
 GuidanceConfig projection_config() {
   GuidanceConfig g;
+  g.apply_preset("paper");
   g.pace.carry_edit = false;
   g.pace.smooth_sigma = 0;
   g.pace.late_scale = 1;
@@ -151,6 +152,7 @@ TEST_F(PaceGolden, EveryTermDisabledIsBitIdenticalToUnguided) {
   GuidanceConfig g0;
   g0.pace.enabled = false;
   g0.adapter.enabled = false;
+  g0.feet.enabled = false;
   GuidanceChain chain(g0, {circle(1.0, kFrames)}, 1, norm_, sched_.timestep_map, dcfg_.diffusion_steps);
   EXPECT_TRUE(chain.empty());
   auto plain = run({});

@@ -73,6 +73,7 @@ class SteerGolden : public test::GoldenSampling {
                                                                const std::string& branch = "cfg",
                                                                diffusion::DenoiseFn grad_fn_cond = {}) {
     GuidanceConfig g;
+    g.apply_preset("paper");
     g.adapter.enabled = false;
     g.pace.opt_iters = 0;
     g.pace.window_unit = "step";
@@ -139,6 +140,7 @@ TEST_F(SteerGolden, SpreadStepsAndAMissingDenoiserAreHandled) {
   EXPECT_EQ(spread_steps({true, true, true, true, true}, 3), (std::vector<int64_t>{4, 2, 0}));
   EXPECT_EQ(spread_steps({false, true, true, false}, 0), (std::vector<int64_t>{2, 1}));
   GuidanceConfig g;
+  g.apply_preset("paper");
   g.pace.steer_iters = 1;
   auto tr = circle(1.0, kFrames);
   PaceController pc(g.pace, make_targets({tr}, "1", 1), norm_, sched_.timestep_map, dcfg_.diffusion_steps);
