@@ -29,3 +29,29 @@ if(TARGET lf_bench)
                        PASS_REGULAR_EXPRESSION "lf_bench: error: lf_bench: --variants: 'unguided' is listed twice"
                        TIMEOUT 10 LABELS unit WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# Every shipped ablation runs as its docs write it: `lf ablate --config F --check` from the source root
+# resolves each cell and finds every file it reads. Those reading ../shared are labelled data (skipped
+# without the shared folder); those needing downloaded weights (weights/..., the paper_* studies on
+# InterGen's checkpoint) are left out.
+file(GLOB _lf_shipped_ablations "${PROJECT_SOURCE_DIR}/configs/ablate/*.yaml")
+foreach(_cfg IN LISTS _lf_shipped_ablations)
+  file(READ "${_cfg}" _text)
+  if(_text MATCHES "base: *([^ \n]+)")
+    file(READ "${PROJECT_SOURCE_DIR}/${CMAKE_MATCH_1}" _base)
+    string(APPEND _text "${_base}")
+  endif()
+  if(_text MATCHES "weights/")
+    continue()
+  endif()
+  get_filename_component(_name "${_cfg}" NAME_WE)
+  file(RELATIVE_PATH _rel "${PROJECT_SOURCE_DIR}" "${_cfg}")
+  add_test(NAME ShippedAblation.Check.${_name} COMMAND lf_cli ablate --config ${_rel} --check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(_label unit)
+  if(_text MATCHES "\\.\\./shared/")
+    set(_label data)
+  endif()
+  set_tests_properties(ShippedAblation.Check.${_name} PROPERTIES LABELS ${_label} TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "resolve \\(")
+endforeach()
