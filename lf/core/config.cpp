@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "lf/core/error.h"
 #include "lf/core/strings.h"
@@ -84,16 +86,36 @@ class KeyVisitor : public FieldVisitor {
   std::string prefix_;
 };
 
+/// Every field's value against its own range and choices (the one place a config from C++, YAML or
+/// --set is checked field by field), then each group's cross-field validate().
 class ValidateVisitor : public FieldVisitor {
  public:
+  explicit ValidateVisitor(std::string prefix) : prefix_(std::move(prefix)) {}
   void field(const char*, bool&, const FieldMeta&) override {}
-  void field(const char*, int64_t&, const FieldMeta&) override {}
-  void field(const char*, double&, const FieldMeta&) override {}
-  void field(const char*, std::string&, const FieldMeta&) override {}
-  void field(const char*, std::vector<int64_t>&, const FieldMeta&) override {}
-  void field(const char*, std::vector<double>&, const FieldMeta&) override {}
-  void field(const char*, std::vector<std::string>&, const FieldMeta&) override {}
-  void group(const char*, Config& sub, const std::string&) override { validate_all(sub); }
+  void field(const char* k, int64_t& v, const FieldMeta& m) override {
+    check_value(kWhere, prefix_ + k, static_cast<double>(v), m, true);
+  }
+  void field(const char* k, double& v, const FieldMeta& m) override { check_value(kWhere, prefix_ + k, v, m, false); }
+  void field(const char* k, std::string& v, const FieldMeta& m) override { check_value(kWhere, prefix_ + k, v, m); }
+  void field(const char* k, std::vector<int64_t>& v, const FieldMeta& m) override {
+    for (size_t i = 0; i < v.size(); ++i)
+      check_value(kWhere, fmt::format("{}{}[{}]", prefix_, k, i), static_cast<double>(v[i]), m, true);
+  }
+  void field(const char* k, std::vector<double>& v, const FieldMeta& m) override {
+    for (size_t i = 0; i < v.size(); ++i) check_value(kWhere, fmt::format("{}{}[{}]", prefix_, k, i), v[i], m, false);
+  }
+  void field(const char* k, std::vector<std::string>& v, const FieldMeta& m) override {
+    for (size_t i = 0; i < v.size(); ++i) check_value(kWhere, fmt::format("{}{}[{}]", prefix_, k, i), v[i], m);
+  }
+  void group(const char* k, Config& sub, const std::string&) override {
+    ValidateVisitor inner(prefix_ + k + ".");
+    sub.visit_fields(inner);
+    sub.validate();
+  }
+
+ private:
+  static constexpr const char* kWhere = "config";
+  std::string prefix_;
 };
 
 }  // namespace
@@ -132,7 +154,7 @@ std::vector<std::string> list_keys(Config& cfg) {
 }
 
 void validate_all(Config& cfg) {
-  ValidateVisitor v;
+  ValidateVisitor v("");
   cfg.visit_fields(v);
   cfg.validate();
 }

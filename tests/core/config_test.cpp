@@ -59,4 +59,29 @@ TEST(Config, ValidateAllRunsCrossFieldChecks) {
   EXPECT_THROW(lf::validate_all(o), lf::Error);
 }
 
+// A config built in C++ meets the same range and choice checks as one read from YAML: validate_all
+// checks every field against its own field list, naming the dotted key.
+TEST(Config, ValidateAllChecksEveryFieldsRangeAndChoices) {
+  auto expect_error = [](Outer o, const std::string& what) {
+    try {
+      lf::validate_all(o);
+      ADD_FAILURE() << "no error; expected " << what;
+    } catch (const lf::Error& e) {
+      EXPECT_STREQ(e.what(), what.c_str());
+    }
+  };
+  Outer steps;
+  steps.steps = 0;
+  expect_error(steps, "config: steps: got 0, expected an integer in [1, 1000]");
+  Outer eta;
+  eta.inner.eta = 1.5;
+  expect_error(eta, "config: inner.eta: got 1.5, expected a number in [0, 1]");
+  Outer mode;
+  mode.inner.mode = "both";
+  expect_error(mode, "config: inner.mode: got 'both', expected one of root, rigid");
+  Outer fine;
+  fine.inner.eta = 1;
+  EXPECT_NO_THROW(lf::validate_all(fine));
+}
+
 }  // namespace
