@@ -5,10 +5,10 @@ origin heading +Z). Each path also comes shifted 1.2 m to +X (person 1's left), 
 who starts beside person 1. `--long` writes only the 60 s take's path instead: loop_60s.csv, 1800
 frames at 1.0 m/s around a 4 m radius circle (2.4 laps; docs/guidance.md "Long takes"). `--slow`
 writes only slow/<name>_<v>.csv: the four evaluation paths as written (read back from their CSVs)
-scaled to 0.6 and 1.0 m/s (docs/guidance.md "Is it the pace?"). `--gentle` writes only
+scaled to 0.6 and 1.0 m/s (docs/notes/guidance-studies.md "Is it the pace?"). `--gentle` writes only
 gentle/<name>.csv (and <name>_left.csv): four 5 m paths at 1.0 m/s whose turns a walker takes at that
 pace (lateral acceleration at most 1.0 m/s^2, against 2.4-4.1 for the tight curves scaled to 1.0 m/s;
-docs/guidance.md "Paths a walker can follow").
+docs/notes/guidance-studies.md "Paths a walker can follow").
 `--heldout` writes heldout/<name>.csv (and _left): two walking paths at about 1 m/s that no setting was
 tuned on, for checking the guidance's bounds away from the paths it was tuned on.
 Needs only numpy:  python3 scripts/make_walk_paths.py [--long | --slow | --gentle | --heldout]"""

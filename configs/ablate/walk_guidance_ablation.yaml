@@ -1,4 +1,4 @@
-# What each part of the guidance does (docs/guidance.md "Ablation"): leader 1 on the four walking
+# What each part of the guidance does (docs/notes/guidance-studies.md "Ablation"): leader 1 on the four walking
 # paths x 3 seeds, the built-in model, 150 frames:
 #   lf ablate --config configs/ablate/walk_guidance_ablation.yaml --out out/ablate/walk_ablation
 # projection = lf's earlier defaults (x0 stamped onto the path at every step, edit not carried);
@@ -18,7 +18,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

@@ -1,5 +1,5 @@
 # The built-in model's guidance on the walking paths at higher classifier-free guidance weights
-# (docs/guidance.md "The guidance weight"): text only, the model walks faster at a higher
+# (docs/notes/guidance-studies.md "The guidance weight"): text only, the model walks faster at a higher
 # CFG weight (held out: 0.98 m/s at 3.5, 1.91 m/s at 6); leader 1, the four walking paths x 5 seeds.
 #   lf ablate --config configs/ablate/walk_guidance_cfg.yaml --out out/ablate/walk_cfg
 kind: generate
@@ -14,7 +14,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

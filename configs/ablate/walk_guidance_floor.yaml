@@ -1,4 +1,4 @@
-# The floor term and the leader's posture (docs/guidance.md "The floor term and the crouch"): leader 1
+# The floor term and the leader's posture (docs/notes/guidance-studies.md "The floor term and the crouch"): leader 1
 # on the four walking paths x 10 seeds, the defaults against the floor term only at the last steps
 # (floor_max_step) and off, with the leader's pelvis height above its feet beside the skating:
 #   lf ablate --config configs/ablate/walk_guidance_floor.yaml --out out/ablate/walk_floor
@@ -14,7 +14,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

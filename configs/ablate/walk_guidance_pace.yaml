@@ -1,4 +1,4 @@
-# Is the leader's sliding the pace? (docs/guidance.md "Is it the pace?"): leader 1 on the four walking
+# Is the leader's sliding the pace? (docs/notes/guidance-studies.md "Is it the pace?"): leader 1 on the four walking
 # paths scaled down to 0.6 m/s (this model's own walk for the prompt) and 1.0 m/s
 # (configs/trajectories/walk/slow/), defaults, seeds 0-4:
 #   lf ablate --config configs/ablate/walk_guidance_pace.yaml --out out/eval_builtin/walk_guidance_pace
@@ -14,7 +14,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

@@ -1,4 +1,4 @@
-# The parts at 0.6 m/s (docs/guidance.md "Is it the pace?"): leader 1 on the four walking paths scaled to
+# The parts at 0.6 m/s (docs/notes/guidance-studies.md "Is it the pace?"): leader 1 on the four walking paths scaled to
 # this model's own walking speed, defaults vs the floor term off, both body terms off, the adapter off,
 # the paper-literal window-only edit, half strength after the window, a smoother offset; seeds 0-2:
 #   lf ablate --config configs/ablate/walk_guidance_pace_parts.yaml --out out/eval_builtin/walk_guidance_pace_parts
@@ -14,7 +14,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

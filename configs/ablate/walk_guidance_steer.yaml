@@ -1,4 +1,4 @@
-# Steering through the network (docs/guidance.md "Steering through the network"): leader 1 on the four
+# Steering through the network (docs/notes/guidance-studies.md "Steering through the network"): leader 1 on the four
 # walking paths at 0.6 m/s (this model's own pace), the Pace Controller's defaults against x_t steered
 # by the gradient of the root error through the network (pace.steer_*), alone (three strengths, half the
 # steps, adapter off and on) and before the defaults; seeds 0-2 (about 25 min on 2 cores):
@@ -15,7 +15,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

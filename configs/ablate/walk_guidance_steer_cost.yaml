@@ -1,4 +1,4 @@
-# Steering at fewer steps (docs/guidance.md "Steering at a few steps"): leader 1 on the four walking
+# Steering at fewer steps (docs/notes/guidance-studies.md "Steering at a few steps"): leader 1 on the four walking
 # paths at 0.6 m/s, x_t steered through the network (pace.steer_*, no x0 edit, adapter off) at a few
 # steps of t/T <= 0.5 or 0.3 only, against the unguided sample and the defaults; seeds 0-2 (about
 # 6 min on 2 cores; time it on an otherwise idle machine):
@@ -15,7 +15,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

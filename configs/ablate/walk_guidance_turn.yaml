@@ -1,4 +1,4 @@
-# The turn term (docs/guidance.md "Turning the body to face along the path"): leader 1 on the four
+# The turn term (docs/notes/guidance-studies.md "Turning the body to face along the path"): leader 1 on the four
 # walking paths at 0.6 m/s (this model's own walk for the prompt; configs/trajectories/walk/slow/) and
 # at full size (1.3-1.7 m/s), the defaults (turn_weight 1) against no turn term and other settings, seeds 0-2:
 #   lf ablate --config configs/ablate/walk_guidance_turn.yaml --out out/eval_builtin/walk_guidance_turn
@@ -16,7 +16,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

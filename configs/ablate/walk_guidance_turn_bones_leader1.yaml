@@ -1,5 +1,5 @@
 # Candidate defaults from configs/ablate/walk_guidance_turn_bones.yaml (a skeleton term of weight 0.8
-# with the turn cap at 0.35, 0.5 or 0.7 rad; docs/guidance.md "A stronger skeleton term") over 10 seeds, leader 1, the four full-size walking paths:
+# with the turn cap at 0.35, 0.5 or 0.7 rad; docs/notes/guidance-studies.md "A stronger skeleton term") over 10 seeds, leader 1, the four full-size walking paths:
 #   lf ablate --config configs/ablate/walk_guidance_turn_bones_leader1.yaml --out out/eval_builtin/walk_guidance_turn_bones_leader1
 kind: generate
 base: configs/generate/builtin.yaml
@@ -13,7 +13,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

@@ -1,4 +1,4 @@
-# The turn term against the leader's root jitter (docs/guidance.md "The turn term shakes the root"):
+# The turn term against the leader's root jitter (docs/notes/guidance-studies.md "The turn term shakes the root"):
 # leader 1 on the four walking paths x 10 seeds, the defaults with and without the turn term, with the
 # root's frame-to-frame jitter and the pelvis height beside the skating:
 #   lf ablate --config configs/ablate/walk_guidance_turn_jitter.yaml --out out/ablate/walk_turn_jitter
@@ -14,7 +14,7 @@ set:
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
   # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/guidance.md "Steering the leader's walk")
+  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]

@@ -1,4 +1,4 @@
-# How late the x0 edit may run (docs/guidance.md "Steering the leader's walk"): leader 1 on the four
+# How late the x0 edit may run (docs/notes/guidance-studies.md "Steering the leader's walk"): leader 1 on the four
 # gentle paths, builtin.yaml's caption, seeds 0-2; the x0 edit inside the window down to t/T = lo,
 # then steering (2 or 1 gradient steps) at the steps below it, or none. About 8 min on 2 cores:
 #   lf ablate --config configs/ablate/walk_steered_late.yaml --out out/eval_builtin/walk_steered_late

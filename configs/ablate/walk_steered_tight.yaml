@@ -1,4 +1,4 @@
-# Steering on the tight curves (docs/guidance.md "Steering the leader's walk"): the four walking
+# Steering on the tight curves (docs/notes/guidance-studies.md "Steering the leader's walk"): the four walking
 # paths scaled to 1.0 m/s (configs/trajectories/walk/slow/*_1.0.csv: loops of 0.2-0.7 m radius,
 # lateral acceleration to 4 m/s^2), leader 1, builtin.yaml's caption, adapter off, seeds 0-2: the
 # x0 edit at every step, steering alone, the x0 edit in the window followed by steering, and

@@ -1,4 +1,4 @@
-# Which steering the built-in model's preset uses (docs/guidance.md "Steering the leader's walk"):
+# Which steering the built-in model's preset uses (docs/notes/guidance-studies.md "Steering the leader's walk"):
 # leader 1 on the four gentle walking paths, builtin.yaml's caption, seeds 0-2: steering alone
 # (no x0 edit) against the x0 edit inside the window followed by steering, at 4 or 8 or all of
 # the steps of t/T <= 0.3, 1 or 2 gradient steps each, through the CFG pair or the conditional

@@ -25,7 +25,7 @@ diffusion:
 # A caption in the words of its training set (Bandai-Namco's "walk forward" clips in an
 # "energetic" style): with it this model walks at 0.9-1.2 m/s and lifts its feet; with
 # "two people walk together, one leading the other." it shuffles at 0.4-0.6 m/s, and a leader
-# steered along a walking-speed path slides (docs/guidance.md "Steering the leader's walk").
+# steered along a walking-speed path slides (docs/notes/guidance-studies.md "Steering the leader's walk").
 text: one person walks forward energetically ahead and the other follows behind.
 length: 150
 # Beyond 150 frames (the clips it was trained on are at most 160): windows of 150, 30 shared.

@@ -62,7 +62,7 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpri
   EXPECT_LE(num(mc, "leader_pelvis_height_m"), num(mg, "leader_pelvis_height_m") - 0.1);
   EXPECT_LE(num(mc, "leader_foot_contact_ratio"), num(mg, "leader_foot_contact_ratio") - 0.1);
   // The skeleton term at 0.5 (the earlier default) leaves the leader's bones about 1 cm (1.03); at 0.8
-  // they are under half that, on the path as closely (docs/guidance.md "A stronger skeleton term").
+  // they are under half that, on the path as closely (docs/notes/guidance-studies.md "A stronger skeleton term").
   EXPECT_LE(num(mg, "leader_bone_length_std_m"), 0.5 * num(mw, "leader_bone_length_std_m"));
   EXPECT_LE(num(mg, "avg_err_m"), num(mw, "avg_err_m") + 0.02);
 }
@@ -70,7 +70,7 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpri
 // The turn term (guidance.pace.turn_weight, off by default since 2026-12-23): on the figure eight,
 // whose turns this model's own walk does not follow, the leader turned to face along the path slides
 // a little less than the one only carried there, and its root shakes: the cost that took it out of
-// the defaults (docs/guidance.md "The turn term shakes the root").
+// the defaults (docs/notes/guidance-studies.md "The turn term shakes the root").
 TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEightAndShakesTheRoot) {
   const std::string tr = "trajectory=[" + test::source_path("configs/trajectories/walk/figure_eight.csv") + "]";
   auto cfg_turned = builtin({tr, "guidance.pace.turn_weight=1"}), cfg_carried = builtin({tr});
