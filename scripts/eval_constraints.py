@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""scripts/eval_constraints.py — the constraint term measured on the built-in model (issue 17 §1-2;
-docs/guidance.md "Contact plans and keep-out zones").
+"""scripts/eval_constraints.py — the constraint term measured on the built-in model
+(docs/guidance.md "Contact plans and keep-out zones").
 
 Plans: `--plans N` plans of ../shared/data/interaction_plans/all_plans.json (the first N), one
 sample each, text-only generation with the plan, for every variant below against the same seed

@@ -15,8 +15,8 @@ OUT="${OUT:-$B/out}"; mkdir -p "$OUT"
 # sources: with Make, a target's sources start compiling only once the targets it links are built,
 # so the module chain (core -> ... -> experiment) most likely runs one batch after another: batches of 16
 # left most of the 16 cores idle (a fresh lf_cli build took 330-350 s); Ninja, where the machine has
-# it (LF_GPU_NINJA=0: Make), compiles the modules' batches side by side. On the GPU machine
-# (2026-12-24, 16 cores, Ninja in the PyTorch environment) a fresh lf_cli build took 127 s, 0 warnings.
+# it (LF_GPU_NINJA=0: Make), compiles the modules' batches side by side: on the GPU machine (16 cores,
+# Ninja in the PyTorch environment) a fresh lf_cli build takes about 130 s.
 lf_gpu_configure() {
   local prefix gen=()
   prefix="$("$PY" -c 'import torch;print(torch.utils.cmake_prefix_path)')" || return 1

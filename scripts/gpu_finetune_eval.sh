@@ -11,8 +11,8 @@
 #            logs, held-out tables) in $OUT
 # Carry .gpu_shared (bash scripts/make_gpu_shared.sh train) and .gpu_ckpt (INIT). Common settings as
 # gpu_train_variants.sh (STEPS, SETS); MODEL_SETS = the variants' sizes for lf heldout (the GPU recipe).
-# HELDOUT_S (default 200): on 2026-12-24 six held-out runs side by side did not finish in 90 s on an
-# H200 (and were then run on the CPU, docs/training.md): give them more, or fewer CFGS.
+# HELDOUT_S (default 200): six held-out runs side by side need more than 90 s on an H200: give them
+# more, or fewer CFGS.
 T0=$SECONDS
 PHASE="${PHASE:-1}"; DEADLINE="${DEADLINE:-560}"; BENCH="${BENCH:-1}"
 export LF_SHARED_DIR="${LF_SHARED_DIR:-$PWD/.gpu_shared}"

@@ -71,7 +71,7 @@ qbench() {  # qbench MD FLAGS...   (QB_TIMEOUT seconds, default 45)
     --sample-steps 50 --iters 3 --markdown "$OUT/$md" "$@" | tee -a "$OUT/bench.jsonl"
   [ -f "$OUT/$md" ] && cat "$OUT/$md"
 }
-# Batch 1: median of 10 samples (issue 15 §3), every variant, the per-term breakdown.
+# Batch 1: median of 10 samples, every variant, the per-term breakdown.
 QB_TIMEOUT=90 qbench bench_fast.md --samples 10 --precision fast --attention fused --cuda-graph 1 --variants unguided,pace,adapter,both --breakdown 1
 echo "== t=$(el)"
 QB_TIMEOUT=60 qbench bench_exact.md --samples 10 --precision exact --tf32 1 --attention fused --cuda-graph 1 --variants unguided,both

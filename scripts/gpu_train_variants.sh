@@ -10,9 +10,9 @@
 # The shared settings (SETS, default below) come first; a variant's own --set pairs override them.
 #   INIT=        (empty) trains each variant from scratch (the config's learning rate and warm-up;
 #                give SETS without the fine-tune's optim.* keys)
-#                TIME_S counts from each run's first step: on a fresh machine (2026-12-23, two from-scratch
-#                runs after the build and the training set) neither had written final.pt 230 s after they
-#                started with TIME_S=137, so the call ended with nothing to resume; leave 150 s or more.
+#                TIME_S counts from each run's first step: on a fresh machine two from-scratch runs after
+#                the build and the training set had not written final.pt 230 s after they started with
+#                TIME_S=137, so the call ended with nothing to resume; leave 150 s or more.
 #   RESUME=1     continues each variant from its own out/variants/NAME/final.pt (else its newest
 #                ckpt_<step>.pt) of an earlier call on the same warm machine, to the same STEPS (the
 #                cosine schedule runs on across calls)

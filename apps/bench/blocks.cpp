@@ -5,8 +5,8 @@
 // Full-size InterGen (lf::model::ModelConfig's defaults), random N(0, 0.02) weights, eager (no CUDA
 // graph: at large batches the kernels, not their launches, take the time). The states are those of
 // the sampler's classifier-free-guidance batch: 2 x --batch samples, two persons each. Times the 8
-// blocks in the general form (other = the persons swapped, copied, as the denoiser ran before
-// 2026-12-23) and in the pair form it runs now (TransformerBlock::forward_pair), then one whole
+// blocks in the general form (other = the persons swapped, copied) and in the pair form the denoiser
+// runs (TransformerBlock::forward_pair), then one whole
 // denoiser call; prints one JSON line with the medians and the largest difference of the two forms.
 // With --kernels auto (the default) in fast mode on CUDA, the pair form and the call are timed
 // again with LibTorch's ops only (kernels: torch), in the same process, with the two outputs'

@@ -5,7 +5,7 @@ method: guided
 base: configs/eval/interhuman.yaml
 set:
   - generate.guidance.preset=paper   # the paper's schedule: these are the paper's tables
-  - generate.guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - generate.guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; the defaults are 2 x 15, lr 0.04)
   - generate.guidance.adapter.iters=30
   - generate.guidance.adapter.lr=0.02
   - protocol.methods=[guided]

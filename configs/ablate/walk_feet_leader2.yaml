@@ -2,7 +2,7 @@
 # leader 2 on the four gentle walking paths x 10 seeds, builtin.yaml's guidance without and with the
 # term (at the last step only, inside the Pace Controller's passes: no extra pass; and down from
 # t/T = 0.1, with passes of its own before the last), and text only without and with it. The feet term's own
-# steps take 2 passes each here (guidance.feet.iters=2, the default until 2026-12-24's change to 4).
+# steps take 2 passes each here (guidance.feet.iters=2; the term's own default is 4).
 # About 15 min on 2 cores, shared with other jobs:
 #   lf ablate --config configs/ablate/walk_feet_leader2.yaml --out out/eval_builtin/walk_feet_leader2
 kind: generate

@@ -13,8 +13,8 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
@@ -26,7 +26,7 @@ grid:
   - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
   - "adapter off: guidance.adapter.enabled=false"
-  - "6 runs x 30 iterations, lr 0.02 (the defaults until 2026-12-24): guidance.adapter.num_steps=6; guidance.adapter.iters=30; guidance.adapter.lr=0.02"
+  - "6 runs x 30 iterations, lr 0.02 (the adapter as it was measured first): guidance.adapter.num_steps=6; guidance.adapter.iters=30; guidance.adapter.lr=0.02"
   - "6 runs x 10, lr 0.06: guidance.adapter.num_steps=6; guidance.adapter.iters=10; guidance.adapter.lr=0.06"
   - "6 runs x 5, lr 0.12: guidance.adapter.num_steps=6; guidance.adapter.iters=5; guidance.adapter.lr=0.12"
   - "3 runs x 30, lr 0.02: guidance.adapter.num_steps=3; guidance.adapter.iters=30; guidance.adapter.lr=0.02"

@@ -13,16 +13,16 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0
-  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; the defaults are 2 x 15, lr 0.04)
   - guidance.adapter.iters=30
   - guidance.adapter.lr=0.02
-  # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
+  # the turn term as this table was measured (on; off by default, walk_guidance_turn_jitter.yaml)
   - guidance.pace.turn_weight=1
   - guidance.pace.turn_max_step=0.35
   - text=two people walk together, one leading the other.
@@ -32,7 +32,7 @@ grid:
   - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
   - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
-  - "floor 0.25 at every step (the defaults until 2026-12-23): guidance.pace.floor_weight=0.25; guidance.pace.floor_max_step=100000"
+  - "floor 0.25 at every step (as first measured): guidance.pace.floor_weight=0.25; guidance.pace.floor_max_step=100000"
   - "floor off: guidance.pace.floor_weight=0"
   - "floor 1 at the last step (the defaults since): guidance.pace.floor_weight=1; guidance.pace.floor_max_step=0"
   - "floor 0.25 at the last 3 steps: guidance.pace.floor_weight=0.25; guidance.pace.floor_max_step=2"

@@ -13,16 +13,16 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0
-  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; the defaults are 2 x 15, lr 0.04)
   - guidance.adapter.iters=30
   - guidance.adapter.lr=0.02
-  # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
+  # the floor term as this table was measured (at every step, 0.25; the default is 1 at the last step)
   - guidance.pace.floor_weight=0.25
   - guidance.pace.floor_max_step=100000
   - text=two people walk together, one leading the other.

@@ -3,7 +3,7 @@
 # at full size (1.3-1.7 m/s), the defaults (turn_weight 1) against no turn term and other settings, seeds 0-2:
 #   lf ablate --config configs/ablate/walk_guidance_turn.yaml --out out/eval_builtin/walk_guidance_turn
 # Pinned to the defaults these rows were measured with (turn cap 0.35 rad, skeleton weight 0.5; the
-# default skeleton weight since 2026-12-23 is 0.8, configs/ablate/walk_guidance_turn_bones_leader1.yaml).
+# paper preset's skeleton weight is 0.8, configs/ablate/walk_guidance_turn_bones_leader1.yaml).
 kind: generate
 base: configs/generate/builtin.yaml
 set:
@@ -15,18 +15,18 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0
-  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; the defaults are 2 x 15, lr 0.04)
   - guidance.adapter.iters=30
   - guidance.adapter.lr=0.02
-  # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
+  # the turn term as this table was measured (on; off by default, walk_guidance_turn_jitter.yaml)
   - guidance.pace.turn_weight=1
-  # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
+  # the floor term as this table was measured (at every step, 0.25; the default is 1 at the last step)
   - guidance.pace.floor_weight=0.25
   - guidance.pace.floor_max_step=100000
   - guidance.pace.turn_max_step=0.35

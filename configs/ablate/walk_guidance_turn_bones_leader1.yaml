@@ -12,16 +12,16 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0
-  # the turn term as this table was measured (on; off by default since 2026-12-23, walk_guidance_turn_jitter.yaml)
+  # the turn term as this table was measured (on; off by default, walk_guidance_turn_jitter.yaml)
   - guidance.pace.turn_weight=1
   - guidance.pace.turn_max_step=0.35
-  # the floor term as this table was measured (at every step, 0.25; the default since 2026-12-23 is 1 at the last step)
+  # the floor term as this table was measured (at every step, 0.25; the default is 1 at the last step)
   - guidance.pace.floor_weight=0.25
   - guidance.pace.floor_max_step=100000
   - text=two people walk together, one leading the other.
@@ -30,7 +30,7 @@ set:
 grid:
   - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
-  - "cap 0.35, bones 0.8 (the defaults since 2026-12-23): guidance.pace.turn_max_step=0.35; guidance.pace.bone_weight=0.8"
+  - "cap 0.35, bones 0.8 (the paper preset's): guidance.pace.turn_max_step=0.35; guidance.pace.bone_weight=0.8"
   - "cap 0.7, bones 0.8: guidance.pace.turn_max_step=0.7; guidance.pace.bone_weight=0.8"
   - "cap 0.5, bones 0.8: guidance.pace.turn_max_step=0.5; guidance.pace.bone_weight=0.8"
   - "cap 0.7, bones 0.7: guidance.pace.turn_max_step=0.7; guidance.pace.bone_weight=0.7"

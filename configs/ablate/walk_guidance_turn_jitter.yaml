@@ -13,13 +13,13 @@ set:
   - guidance.pace.opt_steps=window
   - "guidance.pace.steer_window=[0,0]"
   - guidance.pace.steer_iters=2
-  # the library's Pace defaults as these tables measured them (configs/generate/builtin.yaml steers
-  # the leader since 2026-12-24: docs/notes/guidance-studies.md "Steering the leader's walk")
+  # the library's Pace defaults as these tables measured them (today's paper preset;
+  # docs/notes/guidance-studies.md "Steering the leader's walk")
   - guidance.pace.window=[0.7,0.3]
   - guidance.pace.opt_steps=all
   - guidance.pace.steer_window=[0.5,0]
   - guidance.pace.steer_iters=0
-  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; defaults until 2026-12-24)
+  - guidance.adapter.num_steps=6   # the adapter as measured (6 runs x 30 iterations, lr 0.02; the defaults are 2 x 15, lr 0.04)
   - guidance.adapter.iters=30
   - guidance.adapter.lr=0.02
   - text=two people walk together, one leading the other.
@@ -29,7 +29,7 @@ grid:
   - "trajectory = [configs/trajectories/walk/s_curve.csv] | [configs/trajectories/walk/figure_eight.csv] | [configs/trajectories/walk/spiral.csv] | [configs/trajectories/walk/zigzag.csv]"
 variants:
   - "no guidance: guidance.pace.enabled=false; guidance.adapter.enabled=false"
-  - "turn term 1, cap 0.35 (the defaults until 2026-12-23): guidance.pace.turn_weight=1; guidance.pace.turn_max_step=0.35"
+  - "turn term 1, cap 0.35 (as first measured): guidance.pace.turn_weight=1; guidance.pace.turn_max_step=0.35"
   - "turn term 1, cap 0.1: guidance.pace.turn_weight=1; guidance.pace.turn_max_step=0.1"
   - "no turn term (the defaults since): guidance.pace.turn_weight=0"
 seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]

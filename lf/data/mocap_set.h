@@ -1,4 +1,4 @@
-// lf/data/mocap_set.h — builds lf's real-data training set in InterHuman's layout (issue 14 §1) from
+// lf/data/mocap_set.h — builds lf's real-data training set in InterHuman's layout from
 // the mocap of ../shared/data, each source read in its own format:
 //   Bandai-Namco (314 single-person clips, gzip BVH, content/style labels) -> two-person pairs
 //     (lf/data/pairing.h: a partner clip placed side by side, behind or face to face);

@@ -1,4 +1,4 @@
-// lf/eval/control_metrics.h — trajectory-control and motion-quality metrics (issue 4 §5), ported
+// lf/eval/control_metrics.h — trajectory-control and motion-quality metrics, ported
 // from OmniControl data_loaders/humanml/utils/metrics.py (peers.md §2): trajectory errors of the
 // controlled root path, foot skating ratio and bone-length consistency. Pure functions of
 // tensors (no dependency on lf::guidance): pass Trajectory::points / Trajectory::mask.

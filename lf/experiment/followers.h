@@ -1,4 +1,4 @@
-// lf/experiment/followers.h — one leader and K followers (issue 17 §4, `followers: K`): K pairs
+// lf/experiment/followers.h — one leader and K followers (`followers: K`): K pairs
 // (leader, follower k) of the two-person model in one batch, the leader kept one person across them
 // by lf::guidance::LeaderGroup (every guidance term then acts pairwise: the Pace Controller on the
 // leader, the adapter and the constraint term on each pair), the followers kept apart. Writes the

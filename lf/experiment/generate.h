@@ -38,7 +38,7 @@ struct AssetsConfig : Config {
   void visit_fields(FieldVisitor& v) override;
 };
 
-/// Takes longer than the model's window (issue 17 §3, lf/experiment/long_take.h).
+/// Takes longer than the model's window (lf/experiment/long_take.h).
 struct LongTakeConfig : Config {
   int64_t window = 300;   ///< frames per window; a longer `length` is generated window by window
   int64_t overlap = 30;   ///< frames each window shares with the previous one (inpainted from it)

@@ -1,4 +1,4 @@
-// lf/experiment/long_take.h — takes longer than the model's window (issue 17 §3): the take is made
+// lf/experiment/long_take.h — takes longer than the model's window: the take is made
 // of windows of long_take.window frames, each sharing long_take.overlap frames with the one before.
 // Each window is generated in its own canonical frame (person 1's root at the origin facing +Z at
 // the window's first frame, as the model was trained); its overlap is inpainted from the previous

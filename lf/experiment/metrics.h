@@ -1,4 +1,4 @@
-// lf/experiment/metrics.h — the `metrics` block of a generation's report.json (issue 4 §4): the
+// lf/experiment/metrics.h — the `metrics` block of a generation's report.json: the
 // leaders' root-path errors against their targets (OmniControl definitions, lf::eval), two-person
 // capsule penetration (lf::guidance), foot skating and bone-length consistency per person, and
 // the per-step records of the guidance terms. Pure functions: tensors in, JSON out.

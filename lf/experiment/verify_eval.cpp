@@ -29,7 +29,7 @@ using ConvertFn = std::function<std::string(const fs::path& ckpt, const fs::path
 
 namespace {
 
-constexpr double kTolEvalRel = 1e-4;  // brief: embeddings and metric values, relative to max |expected|
+constexpr double kTolEvalRel = 1e-4;  // embeddings and metric values, relative to max |expected|
 
 CaseResult compare_rel(const std::string& name, const torch::Tensor& a, const torch::Tensor& b) {
   CaseResult c;

@@ -1,4 +1,4 @@
-// lf/guidance/adapter.h — the Kinematic Synchronization Adapter (paper §3.3, eqs. 3–7; issue 4 §3) as
+// lf/guidance/adapter.h — the Kinematic Synchronization Adapter (paper §3.3, eqs. 3–7) as
 // a diffusion StepHook acting on the predicted x0 at `num_steps` steps spread evenly inside its
 // window: capsule collision test between leader and follower; on collision, "reverse motion" (push
 // the follower's colliding frames apart horizontally by the penetration depth + push_m), then Adam

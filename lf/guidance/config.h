@@ -1,4 +1,4 @@
-// lf/guidance/config.h — the configuration of the Leader–Follower guidance terms (issue 4 §2–3):
+// lf/guidance/config.h — the configuration of the Leader–Follower guidance terms:
 // PaceControllerConfig (trajectory replacement + x0 optimisation for the leader), AdapterConfig (the
 // Kinematic Synchronization Adapter for the follower) and GuidanceConfig (both, in chain order), plus
 // the shared denoising-window helper and the per-step statistics record every term appends to.

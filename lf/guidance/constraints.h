@@ -1,4 +1,4 @@
-// lf/guidance/constraints.h — constraints beyond the leader's path (issue 17 §1–2): joint contact /
+// lf/guidance/constraints.h — constraints beyond the leader's path: joint contact /
 // avoidance plans between the two people (InterControl's form) and keep-out zones on the floor; the
 // ConstraintTerm StepHook that steers both persons' predicted x0 toward them, and the violation
 // measures shared by its per-step records and lf's metrics.

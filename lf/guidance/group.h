@@ -1,4 +1,4 @@
-// lf/guidance/group.h — one leader and several followers (issue 17 §4) through the two-person model:
+// lf/guidance/group.h — one leader and several followers through the two-person model:
 // a batch of K pairs (leader, follower k) whose leader halves are kept one person. LeaderGroup is the
 // StepHook that makes them so (before the model call every pair's leader x_t becomes pair 0's; after
 // it every pair's leader x0 becomes their mean) and keeps the followers apart (pelvises at least

@@ -1,5 +1,5 @@
 // lf/guidance/ksa_losses.h — the losses of the Kinematic Synchronization Adapter (paper §3.3,
-// eqs. 5–7; issue 4 §4): the same-joint distance hinge (eq. 6), a capsule-pair hinge (the
+// eqs. 5–7): the same-joint distance hinge (eq. 6), a capsule-pair hinge (the
 // mesh-free stand-in for the paper's SMPL interaction domains) and the velocity-similarity
 // penalty (eq. 7). All are differentiable scalars summed (not averaged) over frames and joints.
 #pragma once

@@ -1,4 +1,4 @@
-// lf/guidance/pace_controller.h — the Pace Controller (paper §3.2, Algorithm 1; issue 4 §2) as a
+// lf/guidance/pace_controller.h — the Pace Controller (paper §3.2, Algorithm 1) as a
 // diffusion StepHook: inside its window it replaces the leader's trajectory part of x_t by the
 // target (before the model call), and at every step (or only in the window) it optimises the
 // leader's predicted x0 against the target (after the model call); in its steering window it also

@@ -1,4 +1,4 @@
-// lf/guidance/trajectory.h — the leader's target root path for trajectory guidance (issue 4 §1):
+// lf/guidance/trajectory.h — the leader's target root path for trajectory guidance:
 // the Trajectory type, its constructors (dense, timed waypoints, untimed polyline + speed, a
 // generated sample's ground truth), linear resampling, and trajectory files (.csv/.json/.npy).
 //

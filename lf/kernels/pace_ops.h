@@ -2,9 +2,8 @@
 // (lf/kernels/cuda/pace.h) on tensors, and where it applies. lf::guidance fills the parameters from
 // its config (lf/guidance/pace_edit.cpp) and keeps LibTorch's ops for everything the kernel does
 // not cover: the Adam optimiser, the turn and floor terms, sigma 0, one frame, other dtypes.
-// The first version (one block per sample) made a batch-1 sample 3.5 ms slower than the graphed
-// LibTorch ops on an H200 (docs/benchmarks.md, 2026-12-24, night); this one spreads each step over
-// frames and bones in up to four launches.
+// Each step is spread over frames and bones in up to four launches (one block per sample made a
+// batch-1 sample 3.5 ms slower than the graphed LibTorch ops on an H200, docs/benchmarks.md).
 #pragma once
 
 #include <torch/torch.h>

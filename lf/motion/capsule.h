@@ -1,4 +1,4 @@
-// lf/motion/capsule.h — mesh-free collision geometry for two SMPL-22 skeletons (issue 4 §3):
+// lf/motion/capsule.h — mesh-free collision geometry for two SMPL-22 skeletons:
 // every one of the 21 bones of lf::motion::bones() is a capsule (segment parent→child joint plus a
 // per-bone radius), a closed-form differentiable segment–segment distance, and the per-frame
 // two-person penetration depth / indicator that drives the Kinematic Synchronization Adapter and

@@ -1,4 +1,4 @@
-// tests/apps/cli_dist_test.cpp — issue 18: lf train and lf ablate as two Gloo processes on loopback
+// tests/apps/cli_dist_test.cpp — lf train and lf ablate as two Gloo processes on loopback
 // (scripts/launch.sh, torchrun's variables) against the same command as one process: the data-
 // parallel loss curve equals the one-process curve (same global batch and seed) and only rank 0
 // writes; the ablation's cells split over the ranks and its tables equal the one-process tables;

@@ -18,7 +18,7 @@
 namespace lf::data {
 namespace {
 
-constexpr double kRoundTripTolM = 0.01;  ///< the brief's bound: 1 cm, max over joints and frames
+constexpr double kRoundTripTolM = 0.01;  ///< bound: 1 cm, max over joints and frames
 const char* kCmu1 = "data/two_person/cmu_18_01_19_01_walk_shake_hands/derived_smpl22_approx/person1_18_01.npy";
 const char* kCmu2 = "data/two_person/cmu_18_01_19_01_walk_shake_hands/derived_smpl22_approx/person2_19_01.npy";
 const char* kAist = "data/single_person/aistpp_smpl/derived_smpl22/gBR_sBM_cAll_d04_mBR0_ch01_smpl22_30fps.npy";

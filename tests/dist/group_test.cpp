@@ -137,7 +137,7 @@ TEST_F(GlooGroup, GradientsAreSummedInSeveralBuckets) {
   });
 }
 
-// The NCCL path to the extent one GPU allows (issue 18 §4): a real ProcessGroupNCCL of one rank
+// The NCCL path to the extent one GPU allows: a real ProcessGroupNCCL of one rank
 // on cuda:0 sums, broadcasts and gathers CUDA tensors in place. Skipped without CUDA or NCCL.
 TEST(NcclGroup, WorldOfOneOnCudaRunsEveryCollective) {
   if (!backend_available("nccl") || !torch::cuda::is_available()) GTEST_SKIP() << "no CUDA device or no NCCL";

@@ -21,7 +21,7 @@ namespace {
 using lf::eval::EvaluatorConfig;
 using lf::eval::InterCLIP;
 
-constexpr double kParityRelTol = 1e-4;          // brief: max|a-b| / max|b| <= 1e-4 (expect ~1e-6)
+constexpr double kParityRelTol = 1e-4;          // max|a-b| / max|b| <= 1e-4 (expect ~1e-6)
 constexpr int64_t kEvaluatorTensors = 63;       // evaluator_state_dict_keys.txt
 constexpr double kGoldenLatentScale = 3.162553; // README: latent_scale = 3.162553
 constexpr int64_t kCoBatch = 3;                 // eval_motions rows; the first 3 prompts are paired

@@ -17,7 +17,7 @@ namespace {
 
 namespace ev = lf::eval;
 
-constexpr double kRelTol = 1e-4;  // brief: every metrics.json value within 1e-4 relative
+constexpr double kRelTol = 1e-4;  // every metrics.json value within 1e-4 relative
 constexpr int64_t kPairedRows = 192;  // metric_text_emb rows (2 batches of 96)
 
 using lf::test::golden;

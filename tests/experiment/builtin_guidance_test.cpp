@@ -32,8 +32,8 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpri
   auto text_only = builtin({tr, "guidance.pace.enabled=false", "guidance.adapter.enabled=false"});
   auto guided = builtin({tr});
   auto floating = builtin({tr, "guidance.pace.floor_weight=0", "guidance.pace.bone_weight=0"});
-  auto weak_skeleton = builtin({tr, "guidance.pace.bone_weight=0.5"});  // the default before 2026-12-23
-  // The floor term before 2026-12-23: a quarter of the way down at every step, carried into x_t.
+  auto weak_skeleton = builtin({tr, "guidance.pace.bone_weight=0.5"});  // a weaker skeleton term
+  // The floor term a quarter of the way down at every step, carried into x_t.
   auto crouched = builtin({tr, "guidance.pace.floor_weight=0.25", "guidance.pace.floor_max_step=100000"});
   const auto mt = generate(text_only).metrics, mg = generate(guided).metrics, mf = generate(floating).metrics,
              mw = generate(weak_skeleton).metrics, mc = generate(crouched).metrics;
@@ -67,7 +67,7 @@ TEST(BuiltinGuidance, TheLeaderMeetsThePathOnTheFloorWithItsSkeletonWholeAndUpri
   EXPECT_LE(num(mg, "avg_err_m"), num(mw, "avg_err_m") + 0.02);
 }
 
-// The turn term (guidance.pace.turn_weight, off by default since 2026-12-23): on the figure eight,
+// The turn term (guidance.pace.turn_weight, off by default): on the figure eight,
 // whose turns this model's own walk does not follow, the leader turned to face along the path slides
 // a little less than the one only carried there, and its root shakes: the cost that took it out of
 // the defaults (docs/notes/guidance-studies.md "The turn term shakes the root").
@@ -87,11 +87,11 @@ TEST(BuiltinGuidance, TheTurnTermCutsTheSlideOnTheFigureEightAndShakesTheRoot) {
   EXPECT_GE(num(turned, "leader_root_jitter_m"), 1.5 * num(carried, "leader_root_jitter_m"));
 }
 
-// configs/generate/builtin.yaml leaves the last step to the network, steered onto the path (docs/
-// guidance.md "Steering the leader's walk"):
+// configs/generate/builtin.yaml leaves the last step to the network, steered onto the path
+// (docs/notes/guidance-studies.md "Steering the leader's walk"):
 // on a walking-speed path with a quarter turn its network walks there with its own steps: the path
-// within 10 cm, its feet off the floor between steps, its skating within issue 14's bound of its
-// text-only walk, its bones whole. The x0 edit at every step (the library's defaults, same caption)
+// within 10 cm, its feet off the floor between steps, its skating within 1.5 x its
+// text-only walk + 0.05, its bones whole. The x0 edit at every step (the paper preset, same caption)
 // meets the path closer and slides; the last two steps left to the network unsteered keep the feet
 // and drift off the path.
 TEST(BuiltinGuidance, TheSteeredLeaderWalksThePathWithItsOwnSteps) {

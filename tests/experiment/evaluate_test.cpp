@@ -136,7 +136,7 @@ TEST(Evaluate, ProtocolEndToEndWithCacheAndErrors) {
 }
 
 #ifdef LF_CLI_PATH
-// issue 18: lf eval over two Gloo processes on loopback (scripts/launch.sh) splits the items
+// lf eval over two Gloo processes on loopback (scripts/launch.sh) splits the items
 // (each rank generates and caches its own) and writes the same tables as one process.
 TEST(Evaluate, TwoGlooProcessesWriteTheOneProcessTables) {
   if (!dist::backend_available("gloo")) GTEST_SKIP() << "this libtorch build has no c10d Gloo";

@@ -97,7 +97,7 @@ TEST(Window, FractionOfDdim50IsTheMidStage) {
   // The default acts until the end: the window's first step and the last.
   Adapter d(AdapterConfig{}, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
   EXPECT_EQ(d.active_steps(), (std::vector<int64_t>{35, 0}));
-  AdapterConfig six;  // the defaults until 2026-12-24: 6 steps spread evenly down to the last
+  AdapterConfig six;  // 6 steps spread evenly down to the last
   six.num_steps = 6;
   Adapter e(six, 0, golden_normalizer(), sched.timestep_map, dc.diffusion_steps);
   EXPECT_EQ(e.active_steps(), (std::vector<int64_t>{35, 28, 21, 14, 7, 0}));

@@ -188,9 +188,9 @@ TEST_F(FusedAdaLN, TheDenoisersFusedBlockStackIsThePairFormWithinBf16) {
   EXPECT_EQ(launches, 3 * kLayers) << "the fused path ran: 3 AdaLN passes a block";
   EXPECT_LT(((got - ref).norm() / (ref - h).norm()).item<double>(), 2e-2) << "relative to the stack's update";
   // A weight changed in place after a fused call: the stack follows it.
-  // (The first H200 run, 2026-12-24, with weight.mul_(3) on ca_block.norm: the change moved the
-  // stack's update by 0.039 only, too close to the bound below to tell; this one moves it by about
-  // 1.1 on the CPU, another draw of the same shapes.)
+  // (weight.mul_(3) on ca_block.norm moved the stack's update by 0.039 only on an H200, too close to
+  // the bound below to tell; this change moves it by about 1.1 on the CPU, another draw of the same
+  // shapes.)
   net->blocks[2]->as<lf::model::TransformerBlockImpl>()->ffn->norm->emb_linear->weight.add_(0.05);
   auto ref2 = run(false, nullptr), got2 = run(true, nullptr);
   EXPECT_GT(((ref2 - ref).norm() / (ref - h).norm()).item<double>(), 0.2) << "the change matters";
@@ -285,8 +285,8 @@ TEST(FastLinear, TheGeluEpilogueIsTheTanhFormWithinItsBoundOfTheExactGelu) {
   EXPECT_GT((y - pre).abs().max().item<double>(), 0.1);                 // GELU was applied
   if (!dev.is_cuda()) return;
   // bf16, as fast mode runs it (cuBLASLt's epilogue): within the bf16 roundings of the output and of
-  // the reference's own pre-activation (GELU's slope is at most 1.13) of the fp32 GELU. (The first
-  // H200 run, 2026-12-24, counted the output's rounding only: 1.5e-3 over that bound.)
+  // the reference's own pre-activation (GELU's slope is at most 1.13) of the fp32 GELU (the output's
+  // rounding alone is 1.5e-3 short of it on an H200).
   lin->to(torch::kBFloat16);
   auto yb = lf::kernels::linear_gelu_tanh(lin, x.to(torch::kBFloat16)).to(torch::kFloat);
   auto pre_b = lin->forward(x.to(torch::kBFloat16)).to(torch::kFloat);

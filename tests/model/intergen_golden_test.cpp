@@ -17,7 +17,7 @@ using lf::model::InterGen;
 using lf::model::ModelConfig;
 using lf::test::AllClose;
 
-constexpr double kParityTol = 1e-4;      // brief: <= 1e-4 max abs (expect ~1e-6)
+constexpr double kParityTol = 1e-4;      // <= 1e-4 max abs (expect ~1e-6)
 constexpr int64_t kTextCondPrompts = 16;  // config.yaml text.text_cond_prompts
 constexpr int64_t kClipOutPrompts = 4;    // text.clip_out_prompts
 constexpr int64_t kGoldenTensors = 106;   // state_dict_keys.txt

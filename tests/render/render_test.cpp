@@ -128,7 +128,7 @@ TEST(Render, FrameShowsBothPersonsAndHighlightsOnlyCollidingFrames) {
   EXPECT_THROW(render_frame(in, opt, 20), Error);
 }
 
-// Keep-out zones (issue 17): drawn only when given, as outlines on the floor and filled in the
+// Keep-out zones: drawn only when given, as outlines on the floor and filled in the
 // inset; a zone with fewer than 3 outline points is an input error.
 TEST(Render, ZonesAreDrawnOnTheFloorAndInTheInset) {
   SKIP_WITHOUT_OPENCV();
@@ -221,7 +221,7 @@ TEST(Render, A210FrameClipRendersQuickly) {
   EXPECT_EQ(st.frames, 210);
   std::printf("[ render ] 210 frames at 640x480: %.2f s\n", st.seconds);
 #ifdef NDEBUG
-  EXPECT_LT(st.seconds, 10.0);  // the brief's budget on a 2-core CPU (release build)
+  EXPECT_LT(st.seconds, 10.0);  // the budget on a 2-core CPU (release build)
 #endif
 }
 

@@ -23,7 +23,7 @@ namespace {
 
 namespace tr = lf::train;
 
-constexpr double kRelTol = 1e-4;       // brief: every term within 1e-4 relative
+constexpr double kRelTol = 1e-4;       // every term within 1e-4 relative
 constexpr double kGradTol = 1e-6;      // central differences in float64, gradients scaled to O(1)
 constexpr int64_t kDiffusionSteps = 1000;
 
@@ -335,7 +335,7 @@ TEST(TrainLossSemantics, GeometricTermsIgnoreSamplesAboveTBarButRoDoesNot) {
   EXPECT_EQ(tr::relative_orientation_loss(s.pred, s.tgt, s.mask, torch::zeros({2}, torch::kFloat64)).item<double>(), 0);
 }
 
-// Data parallel (issue 18): shards of a batch, each given the whole batch's totals, have losses
+// Data parallel: shards of a batch, each given the whole batch's totals, have losses
 // that sum to the whole batch's loss, term by term (so the ranks' gradients sum to its gradient).
 TEST(TrainLossSemantics, ShardsWithTheWholeBatchTotalsSumToTheWholeBatchLoss) {
   SmallJoints s;
