@@ -23,6 +23,33 @@ namespace {
 constexpr int64_t kLeft = motion::kFootLeft[1], kRight = motion::kFootRight[1];
 constexpr double kContact = 0.05;
 
+/// The term on `persons` with one uncapped Polyak pass at both steps of a two-step schedule.
+FeetConfig one_pass(const std::string& persons) {
+  FeetConfig cfg;
+  cfg.enabled = true;
+  cfg.persons = persons;
+  cfg.window = {1, 0};
+  cfg.max_step = 0;
+  cfg.iters = 1;
+  return cfg;
+}
+
+/// The identity normaliser (features are metres) and a two-step schedule (k = 1 at t = 500).
+motion::Normalizer identity_normalizer() {
+  return motion::Normalizer(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
+}
+const std::vector<int64_t> kTwoSteps{0, 500};
+
+/// Step k = 1 of kTwoSteps at x (B, T, 524), through `denoise`.
+diffusion::StepState first_step(const torch::Tensor& x, const diffusion::DenoiseFn* denoise) {
+  diffusion::StepState s;
+  s.k = 1;
+  s.t = 500;
+  s.x_t = x.clone();
+  s.denoise = denoise;
+  return s;
+}
+
 /// fn() throws an lf::Error whose message names `what`.
 template <class Fn>
 void expect_error_naming(Fn fn, const std::string& what) {
@@ -85,21 +112,12 @@ TEST(FootPlant, SteersOnlyThePlantedFeetsHorizontalChannelsAndRemovesTheSlide) {
   const double d = 0.05;
   for (int64_t t = 4; t < T; ++t) feat[0][t][kLeft * 3 + 0] = d;      // a planted foot that jumps at frame 3 -> 4
   x.narrow(-1, motion::kFeatDim, motion::kFeatDim)[0].select(1, kRight * 3 + 2).copy_(torch::arange(T) * 0.03);  // person 2 too
-  FeetConfig cfg;
-  cfg.enabled = true;
-  cfg.persons = "1";
-  cfg.window = {1, 0};
-  cfg.max_step = 0;
-  cfg.iters = 1;
-  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
-  const std::vector<int64_t> map{0, 500};
+  const FeetConfig cfg = one_pass("1");
+  const auto norm = identity_normalizer();
+  const auto& map = kTwoSteps;
   FootPlant hook(cfg, norm, map, 1000);
   diffusion::DenoiseFn id = [](const torch::Tensor& xt, const torch::Tensor&) { return xt; };
-  diffusion::StepState s;
-  s.k = 1;
-  s.t = 500;
-  s.x_t = x.clone();
-  s.denoise = &id;
+  auto s = first_step(x, &id);
   const double before = hook.loss(x).item<double>();
   hook.before_model(s);
   const double after = hook.loss(s.x_t).item<double>();
@@ -128,22 +146,10 @@ TEST(FootPlant, TheFollowerIsThePersonTheLeaderDoesNotName) {
   auto x = torch::zeros({1, T, motion::kPairDim});                    // (B, T, 524)
   for (int64_t p = 0; p < 2; ++p)                                       // both people's left feet slide
     x.narrow(-1, p * motion::kFeatDim, motion::kFeatDim)[0].select(1, kLeft * 3 + 0).copy_(torch::arange(T) * 0.02);
-  FeetConfig cfg;
-  cfg.enabled = true;
-  cfg.persons = "follower";
-  cfg.window = {1, 0};
-  cfg.iters = 1;
-  cfg.max_step = 0;
-  motion::Normalizer norm(torch::zeros({motion::kFeatDim}), torch::ones({motion::kFeatDim}));
-  const std::vector<int64_t> map{0, 500};
   diffusion::DenoiseFn id = [](const torch::Tensor& xt, const torch::Tensor&) { return xt; };
   for (int64_t leader : {0, 1, -1}) {
-    FootPlant hook(cfg, norm, map, 1000, leader);
-    diffusion::StepState s;
-    s.k = 1;
-    s.t = 500;
-    s.x_t = x.clone();
-    s.denoise = &id;
+    FootPlant hook(one_pass("follower"), identity_normalizer(), kTwoSteps, 1000, leader);
+    auto s = first_step(x, &id);
     hook.before_model(s);
     auto moved = (s.x_t - x).abs().sum(std::vector<int64_t>{0, 1}) > 0;  // (524)
     const bool p1 = moved.narrow(0, 0, motion::kFeatDim).any().item<bool>();
