@@ -292,7 +292,7 @@ void GuidanceConfig::visit_fields(lf::FieldVisitor& v) {
   v.group("pace", pace, "Pace Controller (leader)");
   v.group("adapter", adapter, "Kinematic Synchronization Adapter (follower)");
   v.group("constraints", constraints, "joint contact plans and keep-out zones (used with a plan or zones)");
-  v.group("feet", feet, "foot-plant steering (off by default)");
+  v.group("feet", feet, "foot-plant steering (preset walk: the follower's feet, guided generations only)");
 }
 
 void GuidanceConfig::apply_preset(const std::string& name) {

@@ -105,7 +105,7 @@ struct ConstraintConfig : lf::Config {
 };
 
 /// The foot-plant term (lf/guidance/feet.h): x_t steered through the network so that planted feet
-/// do not slide. Off by default (InterGen's sampler); runs text only as well as guided.
+/// do not slide. Off in its own defaults; guidance.preset walk turns it on for the follower, guided only.
 struct FeetConfig : lf::Config {
   bool enabled = false;
   std::string persons = "both";            ///< "both" | "1" | "2" | "follower" (the person pace.leader does not name)
@@ -125,7 +125,7 @@ struct FeetConfig : lf::Config {
   void validate() const override;
 };
 
-/// The schedules `guidance.preset` names. The preset sets the keys kPresetKeys lists; keys given after
+/// The schedules `guidance.preset` names. A preset sets the keys apply_preset lists; keys given after
 /// it (below it in a file, or a later --set) override them.
 ///   "walk" (the default): the x0 edit of the Pace Controller from t/T = 0.7 down to the step before
 ///          the last, the last step the network's own, at an x_t steered through it (2 gradient
@@ -134,10 +134,6 @@ struct FeetConfig : lf::Config {
 ///          guided generations only (text only stays InterGen's sampler).
 ///   "paper": the paper's Algorithm 1 as lf first implemented it: replacement in t/T 0.7-0.3 and the
 ///          x0 edit at every step, the skeleton term on, nothing steered, no foot-plant term.
-inline constexpr const char* kPresetKeys[] = {
-    "pace.window",    "pace.opt_steps",  "pace.steer_window", "pace.steer_iters", "pace.bone_weight",
-    "feet.enabled",   "feet.persons",    "feet.text_only",    "feet.window",      "feet.num_steps",
-    "feet.iters",     "feet.pace_weight"};
 
 struct GuidanceConfig : lf::Config {
   GuidanceConfig() { apply_preset("walk"); }
@@ -148,7 +144,8 @@ struct GuidanceConfig : lf::Config {
   FeetConfig feet;
   void visit_fields(lf::FieldVisitor& v) override;
   void validate() const override;
-  /// Sets kPresetKeys to the preset's values (every other key is kept) and `preset` to its name.
+  /// Sets the preset's keys (pace.window, opt_steps, steer_window, steer_iters, bone_weight; feet.enabled,
+  /// persons, text_only, window, num_steps, iters, pace_weight; every other key is kept) and `preset`.
   /// Reading a config calls it when it reads `preset`; C++ callers call it instead of assigning it.
   void apply_preset(const std::string& name);
 

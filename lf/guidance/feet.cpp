@@ -7,15 +7,20 @@
 namespace lf::guidance {
 namespace {
 constexpr int64_t kUp = 1;  ///< the y axis
+
+/// The two foot joints (L_Foot, R_Foot): joints (B, T, 22, 3) -> (B, T, 2, 3).
+torch::Tensor foot_joints(const torch::Tensor& joints) {
+  auto idx = torch::tensor({static_cast<int64_t>(lf::motion::kFootLeft[1]), static_cast<int64_t>(lf::motion::kFootRight[1])},
+                           torch::TensorOptions().dtype(torch::kLong).device(joints.device()));
+  return joints.index_select(2, idx);
+}
 }  // namespace
 
 torch::Tensor foot_slide_loss(const torch::Tensor& joints, double contact_height) {
   LF_CHECK(joints.dim() == 4 && joints.size(2) == lf::motion::kNumJoints && joints.size(3) == 3 && joints.size(1) >= 2,
            "foot_slide_loss: joints must be (B, T >= 2, 22, 3), got {}", lf::detail::shape_str(joints.sizes().vec()));
   const int64_t T = joints.size(1);
-  auto idx = torch::tensor({static_cast<int64_t>(lf::motion::kFootLeft[1]), static_cast<int64_t>(lf::motion::kFootRight[1])},
-                           torch::TensorOptions().dtype(torch::kLong).device(joints.device()));
-  auto feet = joints.index_select(2, idx);                                          // (B, T, 2, 3)
+  auto feet = foot_joints(joints);                                                  // (B, T, 2, 3)
   auto y = feet.select(3, kUp).detach();                                            // (B, T, 2)
   auto low = y < contact_height;
   auto planted = low.narrow(1, 0, T - 1).logical_and(low.narrow(1, 1, T - 1)).to(joints.scalar_type());  // (B, T-1, 2)
@@ -27,9 +32,7 @@ torch::Tensor foot_slide_loss(const torch::Tensor& joints, double contact_height
 torch::Tensor foot_floor_loss(const torch::Tensor& joints) {
   LF_CHECK(joints.dim() == 4 && joints.size(2) == lf::motion::kNumJoints && joints.size(3) == 3,
            "foot_floor_loss: joints must be (B, T, 22, 3), got {}", lf::detail::shape_str(joints.sizes().vec()));
-  auto idx = torch::tensor({static_cast<int64_t>(lf::motion::kFootLeft[1]), static_cast<int64_t>(lf::motion::kFootRight[1])},
-                           torch::TensorOptions().dtype(torch::kLong).device(joints.device()));
-  auto lowest = std::get<0>(joints.index_select(2, idx).select(3, kUp).min(2));     // (B, T)
+  auto lowest = std::get<0>(foot_joints(joints).select(3, kUp).min(2));            // (B, T)
   return lowest.pow(2).sum(1);                                                      // (B,)
 }
 
